@@ -1,0 +1,46 @@
+# One command sets up and runs the study (`make reproduce`), one sets up and runs the tests (`make test`).
+# Both work as root on a fresh Debian 12: they install YADE with apt when it is missing and create .venv.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+JOBS ?= 2
+CONFIG ?= config/config.yaml
+
+.PHONY: setup yade venv test test-fast reproduce reanalysis report clean
+
+setup: yade venv
+
+# YADE must come from Debian's package (2023.02a); it runs in Debian's /usr/bin/python3, never in the venv.
+yade:
+	@if ! dpkg -s yade >/dev/null 2>&1; then \
+	  echo "installing YADE from Debian (apt-get install -y yade)"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq yade; \
+	fi
+
+$(BIN)/demcal: pyproject.toml
+	@$(PYTHON) -m venv --help >/dev/null 2>&1 && $(PYTHON) -c 'import ensurepip' 2>/dev/null || \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv python3-pip)
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q -e '.[test]'
+	@touch $@
+
+venv: $(BIN)/demcal
+
+test: setup
+	$(BIN)/python -m pytest -q -rs tests
+
+# statistics only: no YADE needed
+test-fast: venv
+	$(BIN)/python -m pytest -q -m "not yade" tests
+
+reproduce: setup
+	$(BIN)/snakemake -j$(JOBS) --configfile $(CONFIG)
+	$(BIN)/snakemake --configfile $(CONFIG) --report results/report.html
+
+reanalysis: venv
+	$(BIN)/snakemake -j$(JOBS) --configfile $(CONFIG) reanalysis
+
+clean:
+	rm -rf results .snakemake

@@ -1,0 +1,40 @@
+"""`demcal` command line: one sub-command per job, each a module with `add_arguments` and `run`.
+
+Sub-command modules are imported only when chosen, so `demcal reanalyze` never pays for the
+simulation code and vice versa.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from demcal.errors import UserError
+
+# name -> (module, one-line help)
+SUBCOMMANDS = {
+    "reanalyze": ("demcal.reanalyze", "analyse PB / BBD runs you already have (no simulation)"),
+    "repose": ("demcal.sim.repose_cli", "one cylinder-lifting angle-of-repose run in YADE"),
+    "bending": ("demcal.sim.bending_cli", "compress a substrate mat and break it in 3-point bending"),
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="demcal", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    chosen = (argv if argv is not None else sys.argv[1:])[:1]
+    for name, (module, help_text) in SUBCOMMANDS.items():
+        p = sub.add_parser(name, help=help_text)
+        if chosen and chosen[0] == name:
+            importlib.import_module(module).add_arguments(p)
+    args = parser.parse_args(argv)
+    module = importlib.import_module(SUBCOMMANDS[args.command][0])
+    try:
+        return int(module.run(args) or 0)
+    except UserError as exc:
+        print(f"demcal {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
