@@ -1,0 +1,195 @@
+"""Two-body probes of the contact model, one pair at a time (run in Debian's python3 + libyade).
+
+    python3 contact_probe.py PARAMS.json OUTDIR
+
+`probe.kind` chooses the experiment; all parameters come from PARAMS.json:
+  restitution   two bodies collide head-on without gravity; e = -v_rel,after / v_rel,before
+  pull_off      one sphere is pressed onto the other body, then pulled off at constant slow speed;
+                records the normal force-overlap curve and its most tensile force
+  rolling       a sphere set rolling on a plate of the pair's other material stops after s;
+                a constant rolling torque mu_r*m*g*R predicts s = 7 v0^2 / (10 mu_r g)
+  pair_snapshot one resting contact of every pair at once; dumps each contact's properties
+A pair 'A-B' whose B is a wall material is probed against a flat facet/wall of B.
+"""
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from demcal_yade.io import main_guard, write_json_atomic, SimulationFailed  # noqa: E402
+from demcal_yade.scene import prepare, set_time_step  # noqa: E402
+from demcal_yade.engines import standard_engines  # noqa: E402
+
+
+def _bodies_for_pair(pair, ids, walls, radius, gap, y=0.0, plate=False):
+    """Body 1 of material A at x=0; body 2 of material B at +x (sphere) or a plane at x>R."""
+    from yade import O, utils
+    a, b = pair.split("-")
+    if a in walls:
+        a, b = b, a
+    s1 = O.bodies.append(utils.sphere((0, y, 0), radius, material=ids[a]))
+    if b in walls or plate:
+        h = 4 * radius  # small square facet pair in the plane x = radius + gap
+        x = radius + gap
+        f1 = utils.facet([(x, y - h, -h), (x, y + h, -h), (x, y + h, h)], material=ids[b])
+        f2 = utils.facet([(x, y - h, -h), (x, y + h, h), (x, y - h, h)], material=ids[b])
+        return s1, O.bodies.append([f1, f2]), a, b
+    s2 = O.bodies.append(utils.sphere((2 * radius + gap, y, 0), radius, material=ids[b]))
+    return s1, [s2], a, b
+
+
+def probe_restitution(params, outdir, log):
+    from yade import O
+    p = params["probe"]
+    ids, model = prepare(params)
+    walls = params.get("wall_materials", ["steel"])
+    r, v = float(p["radius"]), float(p["speed"])
+    s1, others, a, b = _bodies_for_pair(p["pair"], ids, walls, r, gap=0.05 * r)
+    wall = O.bodies[others[0]].shape.__class__.__name__ == "Facet"
+    O.engines = standard_engines(model, gravity=(0, 0, 0), extra_after=model.engines([s1] + others))
+    set_time_step(p.get("dt_safety", 0.2))
+    if wall:
+        O.bodies[s1].state.vel = (v, 0, 0)
+    else:
+        O.bodies[s1].state.vel = (v / 2, 0, 0)
+        O.bodies[others[0]].state.vel = (-v / 2, 0, 0)
+    rel = lambda: O.bodies[s1].state.vel[0] - (0 if wall else O.bodies[others[0]].state.vel[0])
+    v_before = rel()
+    steps_per_chunk = 200
+    touched = False
+    for _ in range(5000):
+        O.run(steps_per_chunk, True)
+        n = sum(1 for i in O.interactions if i.isReal)
+        touched = touched or n > 0
+        if touched and n == 0:
+            break
+    else:
+        raise SimulationFailed("bodies did not separate")
+    e = -rel() / v_before
+    log(f"{p['pair']}: e = {e:.5f} (set {params['pairs'][p['pair']]['restitution']})")
+    write_json_atomic(os.path.join(outdir, "result.json"), {
+        "kind": "restitution", "pair": p["pair"], "restitution_measured": e,
+        "restitution_set": params["pairs"][p["pair"]]["restitution"], "dt": O.dt})
+
+
+def probe_pull_off(params, outdir, log):
+    from yade import O, PyRunner
+    import __main__
+    p = params["probe"]
+    ids, model = prepare(params)
+    walls = params.get("wall_materials", ["steel"])
+    r = float(p["radius"])
+    s1, others, a, b = _bodies_for_pair(p["pair"], ids, walls, r, gap=0.0)
+    for bid in [s1] + others:
+        O.bodies[bid].state.blockedDOFs = "xyzXYZ"
+    O.engines = standard_engines(model, gravity=(0, 0, 0), extra_after=model.engines([s1] + others))
+    set_time_step(p.get("dt_safety", 0.2))
+    speed = float(p["pull_speed"])
+    press = float(p["press_overlap"]) * r
+    curve = []
+
+    def record():
+        ints = [i for i in O.interactions if i.isReal]
+        if ints:
+            i = ints[0]
+            # force on sphere 1 along +x (towards the other body): >0 attraction, so report -f
+            curve.append((i.geom.penetrationDepth, -float(O.forces.f(s1)[0])))
+
+    __main__._demcal_record = record
+    O.engines = O.engines + [PyRunner(command="_demcal_record()", iterPeriod=1)]
+    body = O.bodies[s1]
+    body.state.vel = (speed, 0, 0)           # press in
+    O.run(max(1, int(press / speed / O.dt)), True)
+    body.state.vel = (-speed, 0, 0)          # pull off
+    for _ in range(1000):
+        O.run(500, True)
+        if not any(i.isReal for i in O.interactions):
+            break
+    else:
+        raise SimulationFailed("contact never broke")
+    pulled = [c for c in curve if True]
+    f_min = min(f for _, f in pulled)
+    log(f"{p['pair']}: most tensile force {f_min:.6e} N")
+    write_json_atomic(os.path.join(outdir, "result.json"), {
+        "kind": "pull_off", "pair": p["pair"], "pull_off_force_N": -f_min,
+        "surface_energy": params["pairs"][p["pair"]]["surface_energy"], "radius": r,
+        "wall": b in walls, "curve_overlap_m": [c[0] for c in curve],
+        "curve_force_N": [c[1] for c in curve], "dt": O.dt})
+
+
+def probe_rolling(params, outdir, log):
+    from yade import O, utils
+    p = params["probe"]
+    ids, model = prepare(params)
+    r, v0, g = float(p["radius"]), float(p["speed"]), 9.81
+    a, b = p["pair"].split("-")
+    walls = params.get("wall_materials", ["steel"])
+    if a in walls:
+        a, b = b, a
+    plate_mat = b if b != a or b in walls else b
+    plate = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=ids[plate_mat]))
+    s = O.bodies.append(utils.sphere((0, 0, r), r, material=ids[a]))
+    O.engines = standard_engines(model, gravity=(0, 0, -g), extra_after=model.engines([s, plate]))
+    set_time_step(p.get("dt_safety", 0.2))
+    O.run(int(float(p.get("settle_time", 0.05)) / O.dt), True)   # come to rest on the plate
+    st = O.bodies[s].state
+    st.vel = (v0, 0, 0)
+    st.angVel = (0, v0 / r, 0)
+    x0 = st.pos[0]
+    t_max = 3 * 7 * v0 / (5 * float(params["pairs"][p["pair"]]["rolling_friction"]) * g)
+    n_max = int(t_max / O.dt)
+    chunk = 50
+    done = 0
+    while done < n_max:
+        O.run(chunk, True)
+        done += chunk
+        if st.vel[0] <= 0:
+            break
+    else:
+        raise SimulationFailed("sphere never stopped")
+    dist = st.pos[0] - x0
+    mu_r = float(params["pairs"][p["pair"]]["rolling_friction"])
+    predicted = 7 * v0 ** 2 / (10 * mu_r * g)
+    log(f"{p['pair']}: stopped after {dist:.6e} m, constant-torque prediction {predicted:.6e} m")
+    write_json_atomic(os.path.join(outdir, "result.json"), {
+        "kind": "rolling", "pair": p["pair"], "stop_distance_m": dist,
+        "predicted_stop_distance_m": predicted, "rolling_friction": mu_r, "dt": O.dt})
+
+
+def probe_pair_snapshot(params, outdir, log):
+    from yade import O
+    ids, model = prepare(params)
+    walls = params.get("wall_materials", ["steel"])
+    r = float(params["probe"]["radius"])
+    watch = []
+    placed = {}
+    for k, pair in enumerate(sorted(params["pairs"])):
+        s1, others, a, b = _bodies_for_pair(pair, ids, walls, r, gap=-0.01 * r, y=20 * r * k)
+        for bid in [s1] + others:
+            O.bodies[bid].state.blockedDOFs = "xyzXYZ"
+        watch += [s1] + others
+        placed[pair] = (s1, others)
+    O.engines = standard_engines(model, gravity=(0, 0, 0), extra_after=model.engines(watch))
+    set_time_step(0.2)
+    O.run(2 * model.update_period + 1, True)
+    out = {}
+    fields = ("adhesionForce", "maxBendPl", "betan", "betas", "tangensOfFrictionAngle", "kr", "kno")
+    for pair, (s1, others) in placed.items():
+        ints = [i for i in O.interactions.withBody(s1) if i.isReal]
+        if len(ints) != 1:
+            raise SimulationFailed(f"{pair}: expected one contact, found {len(ints)}")
+        out[pair] = {f: float(getattr(ints[0].phys, f)) for f in fields}
+    write_json_atomic(os.path.join(outdir, "result.json"), {"kind": "pair_snapshot", "contacts": out})
+
+
+PROBES = {"restitution": probe_restitution, "pull_off": probe_pull_off,
+          "rolling": probe_rolling, "pair_snapshot": probe_pair_snapshot}
+
+
+def main(params, outdir, log):
+    PROBES[params["probe"]["kind"]](params, outdir, log)
+
+
+if __name__ == "__main__":
+    main_guard(main)

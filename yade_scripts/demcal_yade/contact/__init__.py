@@ -1,0 +1,199 @@
+"""The contact-model layer: Hertz-Mindlin in YADE plus switchable mechanisms.
+
+A mechanism is one module here that subclasses `Mechanism` and registers itself with
+`@register("name")`; a study switches it on by listing its name (and settings) in
+`contact_model.mechanisms` of the parameter JSON. Each mechanism may
+  - add keyword arguments to the Ip2 functor / Law2 functor (`ip2_kwargs`, `law_kwargs`),
+  - ask for per-interaction overrides of contact properties that YADE's Ip2 cannot set per
+    material pair (`interaction_overrides`, applied by one shared updater, see below),
+  - add engines (`engines`), e.g. a bonding step or a capillary-bridge law.
+Adding a mechanism is one module plus config: nothing else in the scripts changes.
+
+Why a per-interaction updater: `Ip2_FrictMat_FrictMat_MindlinPhys` takes `en`, `es` and
+`frictAngle` per material pair (MatchMaker) but `gamma` and `eta` only as one scalar. The Ip2
+scalars are set so that the most common pair (`default_pair`, RRS-RRS in the paper's mix) is exact
+from the first step; every interaction of a body whose material is not in that pair (RHB clump
+members, steel walls) is overwritten by `PairUpdater` every `pair_update_period` steps. Only the
+interactions of those bodies are visited, so the cost stays small (see benchmarks/).
+"""
+from __future__ import annotations
+
+import importlib
+
+from ..pairs import pair_key
+
+_REGISTRY: dict[str, type] = {}
+
+
+def register(name):
+    def deco(cls):
+        cls.name = name
+        _REGISTRY[name] = cls
+        return cls
+    return deco
+
+
+def available():
+    _load_all()
+    return sorted(_REGISTRY)
+
+
+def _load_all():
+    for mod in ("hertz_mindlin", "jkr_adhesion", "rolling_constant_torque"):
+        importlib.import_module(f"{__name__}.{mod}")
+
+
+class Mechanism:
+    """Base class: every hook is optional."""
+
+    name = "?"
+    # the pair fields (keys of params['pairs'][pair]) this mechanism reads
+    pair_fields: tuple = ()
+
+    def __init__(self, model: "ContactModel", settings: dict):
+        self.model = model
+        self.settings = settings
+
+    def ip2_kwargs(self) -> dict:
+        return {}
+
+    def law_kwargs(self) -> dict:
+        return {}
+
+    def interaction_overrides(self, pair: str, r_eff: float, r_roll: float) -> dict:
+        """Attributes of MindlinPhys to set on an interaction of `pair`."""
+        return {}
+
+    def engines(self) -> list:
+        return []
+
+
+class ContactModel:
+    """Builds the YADE functors for a parameter set and keeps pair properties exact."""
+
+    def __init__(self, params: dict, material_ids: dict, wall_materials=("steel",)):
+        _load_all()
+        self.params = params
+        self.pairs = params["pairs"]
+        self.material_ids = material_ids                    # name -> O.materials id
+        self.material_names = {v: k for k, v in material_ids.items()}
+        cm = params["contact_model"]
+        self.default_pair = cm.get("default_pair") or next(iter(sorted(self.pairs)))
+        self.update_period = int(cm.get("pair_update_period", 20))
+        self.mechanisms = []
+        for entry in cm["mechanisms"]:
+            name, settings = (entry, {}) if isinstance(entry, str) else (entry["name"], entry)
+            if name not in _REGISTRY:
+                raise ValueError(f"contact_model.mechanisms: unknown mechanism {name!r}; "
+                                 f"available: {sorted(_REGISTRY)}")
+            self.mechanisms.append(_REGISTRY[name](self, settings))
+        self._non_default_materials = set(material_ids) - set(self.default_pair.split("-"))
+        self.updater = None
+
+    # --- functors -------------------------------------------------------------------------
+    def ip2(self):
+        from yade import Ip2_FrictMat_FrictMat_MindlinPhys
+        kw = {}
+        for m in self.mechanisms:
+            kw.update(m.ip2_kwargs())
+        return Ip2_FrictMat_FrictMat_MindlinPhys(**kw)
+
+    def law(self):
+        from yade import Law2_ScGeom_MindlinPhys_Mindlin
+        kw = {}
+        for m in self.mechanisms:
+            kw.update(m.law_kwargs())
+        return Law2_ScGeom_MindlinPhys_Mindlin(**kw)
+
+    def match_maker(self, field, transform=float):
+        """MatchMaker keyed by material id for one pair field. Unmatched pairs never occur
+        (pairs were checked up front), so algo='val' just avoids YADE's abort on 'avg'."""
+        from yade import MatchMaker
+        matches = []
+        for key, values in self.pairs.items():
+            a, b = key.split("-")
+            if a in self.material_ids and b in self.material_ids:
+                matches.append((self.material_ids[a], self.material_ids[b], transform(values[field])))
+        return MatchMaker(matches=matches, algo="val", val=float("nan"))
+
+    def engines(self, bodies_to_watch):
+        """Extra engines: each mechanism's, then the shared per-interaction updater."""
+        out = []
+        for m in self.mechanisms:
+            out.extend(m.engines())
+        if any(type(m).interaction_overrides is not Mechanism.interaction_overrides
+               for m in self.mechanisms):
+            self.updater = PairUpdater(self, bodies_to_watch)
+            out.append(self.updater.engine())
+        return out
+
+    def bodies_needing_update(self, bodies):
+        """Ids of bodies whose material is outside the default pair (clumps themselves excluded)."""
+        return [b.id for b in bodies
+                if not b.isClump and self.material_names.get(b.material.id) in self._non_default_materials]
+
+    def overrides_for(self, pair, r_eff, r_roll):
+        out = {}
+        for m in self.mechanisms:
+            out.update(m.interaction_overrides(pair, r_eff, r_roll))
+        return out
+
+
+def contact_radii(interaction, bodies):
+    """(R* for adhesion, lever arm for rolling) of one interaction.
+
+    Sphere-sphere: R* = r1 r2/(r1+r2), lever = (r1+r2)/2 (YADE's Rmean; = r for equal spheres).
+    Sphere-wall/facet: the wall is a flat plane, so R* = r and lever = r (YADE's own Ip2 would
+    treat a wall as a sphere of equal radius and a facet as one of radius 2r).
+    """
+    r1 = r2 = None
+    b1, b2 = bodies[interaction.id1], bodies[interaction.id2]
+    if hasattr(b1.shape, "radius") and type(b1.shape).__name__ == "Sphere":
+        r1 = b1.shape.radius
+    if hasattr(b2.shape, "radius") and type(b2.shape).__name__ == "Sphere":
+        r2 = b2.shape.radius
+    if r1 and r2:
+        return r1 * r2 / (r1 + r2), 0.5 * (r1 + r2)
+    r = r1 or r2
+    return r, r
+
+
+class PairUpdater:
+    """Overwrites per-pair properties on interactions of the watched bodies every N steps."""
+
+    def __init__(self, model: ContactModel, body_ids):
+        self.model = model
+        self.body_ids = list(body_ids)
+        self.cache = {}
+
+    def engine(self):
+        import __main__
+        from yade import PyRunner
+        __main__._demcal_pair_update = self.apply
+        # first run at step 0 too, so contacts present at start are right
+        return PyRunner(command="_demcal_pair_update()", iterPeriod=self.model.update_period,
+                        initRun=True, label="demcalPairUpdater")
+
+    def apply(self):
+        from yade import O
+        bodies = O.bodies
+        names = self.model.material_names
+        seen = set()
+        for bid in self.body_ids:
+            for i in O.interactions.withBody(bid):
+                if not i.isReal:
+                    continue
+                key = (i.id1, i.id2)
+                if key in seen:
+                    continue
+                seen.add(key)
+                m1 = names[bodies[i.id1].material.id]
+                m2 = names[bodies[i.id2].material.id]
+                r_eff, r_roll = contact_radii(i, bodies)
+                ck = (pair_key(m1, m2), r_eff, r_roll)
+                attrs = self.cache.get(ck)
+                if attrs is None:
+                    attrs = self.cache[ck] = self.model.overrides_for(ck[0], r_eff, r_roll)
+                phys = i.phys
+                for k, v in attrs.items():
+                    setattr(phys, k, v)
