@@ -1,0 +1,287 @@
+"""Response-surface models: full quadratic OLS in coded units, ANOVA, fit statistics, term reduction.
+
+Numbers only; figures are in ``demcal.stats.plots``.  Definitions chosen because they reproduce the
+Design-Expert output printed in the reference study (Tables 6 and 7, Eqs. 2 and 3):
+
+* Term sums of squares are *partial* (Type III): RSS(model without the term) - RSS(model).  For a
+  Box-Behnken design the linear and interaction columns are orthogonal, but the squared columns are
+  not, so sequential SS would differ; partial SS reproduce X9^2 = 16.58 (full) and 12.18 (reduced).
+* model SS = total SS - residual SS; F of every row against the residual mean square.
+* Lack of fit against pure error from replicated design points (the centre points of a BBD).
+* R2_pred = 1 - PRESS / SS_total with PRESS = sum (e_i / (1 - h_ii))^2.
+* CV % = 100 sqrt(MSE) / mean(y); std_dev = sqrt(MSE).
+* Adequate precision = (max yhat - min yhat) / sqrt(p MSE / n) over the design points, p = number
+  of model parameters including the intercept (p MSE / n is the mean prediction variance).
+
+Term names: ``X4`` (linear), ``X4X6`` (interaction, factor order of the factor table), ``X4^2``.
+"""
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+import statsmodels.api as sm
+from scipy import stats
+
+from demcal.errors import UserError
+
+_FACTOR = re.compile(r"X\d+")
+
+
+# ----------------------------------------------------------------------------- terms
+
+def quadratic_terms(factors: list[str]) -> list[str]:
+    """All terms of the full quadratic model, in Design-Expert's order (linear, 2FI, squares)."""
+    return (list(factors) + [a + b for a, b in itertools.combinations(factors, 2)]
+            + [f + "^2" for f in factors])
+
+
+def term_factors(term: str) -> tuple[str, ...]:
+    """'X4X6' -> ('X4', 'X6'); 'X4^2' -> ('X4', 'X4'); 'X4' -> ('X4',)."""
+    names = tuple(_FACTOR.findall(term))
+    return names * 2 if term.endswith("^2") else names
+
+
+def normalise_term(text: str, factors: list[str]) -> str:
+    """Accept 'X4X6', 'X4*X6', 'X4:X6', 'x4^2', 'X4**2', 'X4X4'; return the canonical name."""
+    t = text.strip().replace(" ", "")
+    t = t.upper().replace("**", "^")
+    names = _FACTOR.findall(t)
+    rest = _FACTOR.sub("", t).replace("*", "").replace(":", "")
+    unknown = [n for n in names if n not in factors]
+    if not names or unknown or rest not in ("", "^2"):
+        raise UserError(f"term '{text}' is not a model term (factors are {', '.join(factors)}; "
+                        f"write terms as X4, X4X6 or X4^2)")
+    if rest == "^2":
+        names = names * 2
+    names = sorted(names, key=factors.index)
+    if len(names) == 1:
+        return names[0]
+    if len(names) == 2:
+        return names[0] + "^2" if names[0] == names[1] else names[0] + names[1]
+    raise UserError(f"term '{text}': only linear, two-factor and squared terms are in the model")
+
+
+def model_matrix(coded: pd.DataFrame, terms: list[str]) -> pd.DataFrame:
+    cols = {"Intercept": np.ones(len(coded))}
+    for t in terms:
+        v = np.ones(len(coded))
+        for f in term_factors(t):
+            v = v * coded[f].to_numpy(dtype=float)
+        cols[t] = v
+    return pd.DataFrame(cols, index=coded.index)
+
+
+# ----------------------------------------------------------------------------- fit
+
+@dataclass
+class RSMFit:
+    factors: list[str]
+    terms: list[str]
+    response: str
+    coefficients: pd.Series          # coded units, 'Intercept' first
+    anova: pd.DataFrame
+    stats: dict
+    fitted: np.ndarray
+    residuals: np.ndarray
+    results: object = field(repr=False)   # statsmodels RegressionResults
+
+    def predict(self, coded: pd.DataFrame) -> np.ndarray:
+        return model_matrix(coded, self.terms).to_numpy() @ self.coefficients.to_numpy()
+
+
+def _rss(X: np.ndarray, y: np.ndarray) -> float:
+    beta, *_ = np.linalg.lstsq(X, y, rcond=None)
+    r = y - X @ beta
+    return float(r @ r)
+
+
+def fit_rsm(runs: pd.DataFrame, factors: list[str], response: str,
+            terms: list[str] | None = None) -> RSMFit:
+    """OLS of ``response`` on ``terms`` (default: full quadratic) in coded units, with ANOVA."""
+    terms = quadratic_terms(factors) if terms is None else list(terms)
+    X = model_matrix(runs[factors], terms)
+    y = runs[response].to_numpy(dtype=float)
+    n, p = X.shape
+    if np.linalg.matrix_rank(X.to_numpy()) < p:
+        raise UserError(f"the design cannot estimate all terms of the model ({', '.join(terms)}): "
+                        "the model matrix is rank deficient")
+    if n <= p:
+        raise UserError(f"{n} runs cannot fit {p} parameters with any residual left")
+    res = sm.OLS(y, X).fit()
+    rss, df_res = float(res.ssr), int(n - p)
+    mse = rss / df_res
+    sst = float(((y - y.mean()) ** 2).sum())
+    Xa = X.to_numpy()
+
+    rows = [("model", sst - rss, p - 1)]
+    for j, t in enumerate(terms, start=1):
+        rows.append((t, _rss(np.delete(Xa, j, axis=1), y) - rss, 1))
+    anova = pd.DataFrame(rows, columns=["source", "sum_sq", "df"])
+    anova["mean_square"] = anova["sum_sq"] / anova["df"]
+    anova["F"] = anova["mean_square"] / mse
+    anova["p"] = stats.f.sf(anova["F"], anova["df"], df_res)
+
+    # Pure error: scatter of replicated design points about their own mean.
+    keys = runs[factors].round(9).astype(str).agg("|".join, axis=1)
+    groups = pd.Series(y).groupby(keys.to_numpy())
+    ss_pe = float(groups.apply(lambda g: ((g - g.mean()) ** 2).sum()).sum())
+    df_pe = int((groups.size() - 1).sum())
+    df_lof = df_res - df_pe
+    tail = [{"source": "residual", "sum_sq": rss, "df": df_res, "mean_square": mse}]
+    lof_p = float("nan")
+    if df_pe > 0 and df_lof > 0:
+        ms_lof, ms_pe = (rss - ss_pe) / df_lof, ss_pe / df_pe
+        f_lof = ms_lof / ms_pe if ms_pe > 0 else float("inf")
+        lof_p = float(stats.f.sf(f_lof, df_lof, df_pe))
+        tail += [{"source": "lack_of_fit", "sum_sq": rss - ss_pe, "df": df_lof, "mean_square": ms_lof,
+                  "F": f_lof, "p": lof_p},
+                 {"source": "pure_error", "sum_sq": ss_pe, "df": df_pe, "mean_square": ms_pe}]
+    tail.append({"source": "total", "sum_sq": sst, "df": n - 1})
+    anova = pd.concat([anova, pd.DataFrame(tail)], ignore_index=True)
+
+    h = res.get_influence().hat_matrix_diag
+    press = float(((res.resid / (1 - h)) ** 2).sum())
+    fitted = np.asarray(res.fittedvalues)
+    summary = {
+        "R2": 1 - rss / sst,
+        "R2_adj": 1 - mse / (sst / (n - 1)),
+        "R2_pred": 1 - press / sst,
+        "PRESS": press,
+        "std_dev": float(np.sqrt(mse)),
+        "mean": float(y.mean()),
+        "CV_percent": float(100 * np.sqrt(mse) / y.mean()),
+        "adequate_precision": float((fitted.max() - fitted.min()) / np.sqrt(p * mse / n)),
+        "lack_of_fit_p": lof_p,
+        "model_F": float(anova.loc[0, "F"]),
+        "model_p": float(anova.loc[0, "p"]),
+        "n_runs": n,
+        "n_parameters": p,
+    }
+    return RSMFit(factors=list(factors), terms=terms, response=response,
+                  coefficients=pd.Series(res.params, index=X.columns), anova=anova, stats=summary,
+                  fitted=fitted, residuals=np.asarray(res.resid), results=res)
+
+
+# ----------------------------------------------------------------------------- reduction
+
+def drop_terms(runs: pd.DataFrame, full: RSMFit, drop: list[str]) -> RSMFit:
+    """Refit without the listed terms (names normalised; unknown or absent terms are refused)."""
+    names = [normalise_term(t, full.factors) for t in drop]
+    absent = [t for t in names if t not in full.terms]
+    if absent:
+        raise UserError(f"cannot drop {', '.join(absent)}: not in the model ({', '.join(full.terms)})")
+    keep = [t for t in full.terms if t not in names]
+    if not keep:
+        raise UserError("dropping every term leaves no model")
+    return fit_rsm(runs, full.factors, full.response, keep)
+
+
+def _blocked(term: str, terms: list[str]) -> bool:
+    """Hierarchy: a term stays while a higher-order term containing its factors stays."""
+    fs = set(term_factors(term))
+    return any(o != term and len(term_factors(o)) > len(term_factors(term)) and fs <= set(term_factors(o))
+               for o in terms)
+
+
+def backward_eliminate(runs: pd.DataFrame, full: RSMFit, alpha: float = 0.1,
+                       hierarchy: bool = True) -> tuple[RSMFit, list[str]]:
+    """Remove, one at a time, the term with the largest p above ``alpha`` (Design-Expert's
+    'alpha out', default 0.1).  Returns the final fit and the removed terms in removal order."""
+    fit, removed = full, []
+    while len(fit.terms) > 1:
+        a = fit.anova.set_index("source").loc[fit.terms, "p"]
+        eligible = [t for t in fit.terms if a[t] > alpha and not (hierarchy and _blocked(t, fit.terms))]
+        if not eligible:
+            break
+        worst = max(eligible, key=lambda t: a[t])
+        removed.append(worst)
+        fit = fit_rsm(runs, fit.factors, fit.response, [t for t in fit.terms if t != worst])
+    return fit, removed
+
+
+# ----------------------------------------------------------------------------- equations
+
+def actual_equation(fit: RSMFit, factors: pd.DataFrame) -> dict[str, float]:
+    """Coefficients of the same polynomial in actual units (coded x = (a - centre) / half-range).
+
+    Keys use the coded names: 'Intercept', 'X4', 'X4X6', 'X4^2' - now multiplying actual values.
+    """
+    f = factors.set_index("factor")
+    centre = ((f["low"] + f["high"]) / 2).to_dict()
+    half = ((f["high"] - f["low"]) / 2).to_dict()
+    poly: dict[tuple, float] = {}
+    for name, b in fit.coefficients.items():
+        # product over the term's factors of (a/h - c/h), expanded monomial by monomial
+        terms = [{(): float(b)}]
+        for x in ([] if name == "Intercept" else term_factors(name)):
+            nxt = {}
+            for mono, c in terms[0].items():
+                up = tuple(sorted(mono + (x,), key=fit.factors.index))
+                nxt[up] = nxt.get(up, 0.0) + c / half[x]
+                nxt[mono] = nxt.get(mono, 0.0) - c * centre[x] / half[x]
+            terms = [nxt]
+        for mono, c in terms[0].items():
+            poly[mono] = poly.get(mono, 0.0) + c
+    out = {}
+    for mono in [()] + [tuple(term_factors(t)) for t in fit.terms]:
+        key = "Intercept" if not mono else (mono[0] if len(mono) == 1 else
+                                            (mono[0] + "^2" if mono[0] == mono[1] else mono[0] + mono[1]))
+        out[key] = poly.get(mono, 0.0)
+    return out
+
+
+def equation_text(coefficients: dict[str, float], response: str, digits: int = 4) -> str:
+    """'y = 41.57 + 1.98*X6 - 2.16*X6*X9 ...' (``digits`` significant digits)."""
+    parts = [f"{coefficients['Intercept']:.{digits}g}"]
+    for k, v in coefficients.items():
+        if k == "Intercept":
+            continue
+        shown = k if k.endswith("^2") else "*".join(term_factors(k))
+        parts.append(f"{'-' if v < 0 else '+'} {abs(v):.{digits}g}*{shown}")
+    return f"{response} = " + " ".join(parts)
+
+
+# ----------------------------------------------------------------------------- diagnostics
+
+def diagnostics(fit: RSMFit, runs: pd.DataFrame) -> pd.DataFrame:
+    """Per run: actual, predicted, residual, leverage, studentized residuals, Cook's distance."""
+    infl = fit.results.get_influence()
+    return pd.DataFrame({
+        "run": runs["run"].to_numpy() if "run" in runs else np.arange(1, len(runs) + 1),
+        "actual": runs[fit.response].to_numpy(dtype=float),
+        "predicted": fit.fitted,
+        "residual": fit.residuals,
+        "leverage": infl.hat_matrix_diag,
+        "studentized_internal": infl.resid_studentized_internal,
+        "studentized_external": infl.resid_studentized_external,
+        "cooks_distance": infl.cooks_distance[0],
+    })
+
+
+def box_cox(fit: RSMFit, runs: pd.DataFrame, lambdas: np.ndarray | None = None) -> dict:
+    """Box-Cox check as Design-Expert plots it: ln(residual SS) of the geometric-mean-scaled
+    transform against lambda, best lambda and its 95 % interval (chi-square, 1 df)."""
+    y = runs[fit.response].to_numpy(dtype=float)
+    if np.any(y <= 0):
+        return {"applicable": False, "reason": "response has values <= 0"}
+    lambdas = np.linspace(-3, 3, 121) if lambdas is None else np.asarray(lambdas)
+    X = model_matrix(runs[fit.factors], fit.terms).to_numpy()
+    gm = float(np.exp(np.log(y).mean()))
+    ln_ss = []
+    for lam in lambdas:
+        z = gm * np.log(y) if abs(lam) < 1e-12 else (y ** lam - 1) / (lam * gm ** (lam - 1))
+        ln_ss.append(np.log(_rss(X, z)))
+    ln_ss = np.array(ln_ss)
+    best = int(np.argmin(ln_ss))
+    df_res = len(y) - X.shape[1]
+    # SS_lambda* (1 + t^2/df) cut-off, as in Box, Hunter & Hunter
+    cut = ln_ss[best] + np.log(1 + stats.t.ppf(0.975, df_res) ** 2 / df_res)
+    inside = lambdas[ln_ss <= cut]
+    return {"applicable": True, "lambda": lambdas.tolist(), "ln_residual_ss": ln_ss.tolist(),
+            "best_lambda": float(lambdas[best]), "ci_low": float(inside.min()),
+            "ci_high": float(inside.max()), "cutoff": float(cut),
+            "includes_1": bool(inside.min() <= 1 <= inside.max())}
