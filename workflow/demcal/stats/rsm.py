@@ -90,7 +90,17 @@ class RSMFit:
     results: object = field(repr=False)   # statsmodels RegressionResults
 
     def predict(self, coded: pd.DataFrame) -> np.ndarray:
+        """Prediction at coded points (a DataFrame with the factor columns)."""
         return model_matrix(coded, self.terms).to_numpy() @ self.coefficients.to_numpy()
+
+    def predict_array(self, coded: np.ndarray) -> np.ndarray:
+        """Fast prediction for an (n, len(factors)) array in factor order (optimiser inner loop)."""
+        x = np.atleast_2d(np.asarray(coded, dtype=float))
+        y = np.full(len(x), float(self.coefficients["Intercept"]))
+        for t in self.terms:
+            y = y + float(self.coefficients[t]) * np.prod(
+                x[:, [self.factors.index(f) for f in term_factors(t)]], axis=1)
+        return y
 
 
 def _rss(X: np.ndarray, y: np.ndarray) -> float:
