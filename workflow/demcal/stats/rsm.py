@@ -261,7 +261,10 @@ def diagnostics(fit: RSMFit, runs: pd.DataFrame) -> pd.DataFrame:
     """Per run: actual, predicted, residual, leverage, studentized residuals, Cook's distance."""
     infl = fit.results.get_influence()
     return pd.DataFrame({
-        "run": runs["run"].to_numpy() if "run" in runs else np.arange(1, len(runs) + 1),
+        # run labels may be text (e.g. "A3"); plots need a number, so fall back to the row position
+        "run": (pd.to_numeric(runs["run"], errors="coerce").fillna(pd.Series(np.arange(1, len(runs) + 1),
+                                                                            index=runs.index)).to_numpy()
+                if "run" in runs else np.arange(1, len(runs) + 1)),
         "actual": runs[fit.response].to_numpy(dtype=float),
         "predicted": fit.fitted,
         "residual": fit.residuals,
