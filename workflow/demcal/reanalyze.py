@@ -205,13 +205,15 @@ def from_snakemake(smk) -> dict:
     bbd_factors (any may be absent), params drop, target, response; output[0] (or output.dir) is the
     output directory."""
     inp, par = smk.input, smk.params
-    get = lambda obj, k: getattr(obj, k, None) if hasattr(obj, k) else None  # noqa: E731
+
+    def get(obj, key):
+        return getattr(obj, key, None)
+
     out_dir = get(smk.output, "dir") or smk.output[0]
     return reanalyze(pb_runs=get(inp, "pb_runs"), pb_factors=get(inp, "pb_factors"),
                      bbd_runs=get(inp, "bbd_runs"), bbd_factors=get(inp, "bbd_factors"),
                      drop=get(par, "drop"), target=get(par, "target"), out_dir=out_dir,
                      response=get(par, "response") or tables.DEFAULT_RESPONSE)
-
 
 if __name__ == "__main__" and "snakemake" in globals():  # Snakemake script: rule
     from_snakemake(globals()["snakemake"])  # noqa: F821
