@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-from conftest import PAPER
+from paper_digits import PAPER
 from demcal.cli import main
 
 PB_F = PAPER / "table1_pb_factors.csv"

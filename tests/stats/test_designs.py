@@ -3,7 +3,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import PAPER
+from paper_digits import PAPER
 from demcal.errors import UserError
 from demcal.stats import designs, rsm, tables
 

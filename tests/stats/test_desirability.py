@@ -3,7 +3,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import RESPONSE
+from paper_digits import RESPONSE
 from demcal.errors import UserError
 from demcal.stats import desirability as de
 

@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import PAPER, PAPER_DROP, RESPONSE, assert_printed, read_printed
+from paper_digits import PAPER, PAPER_DROP, RESPONSE, assert_printed, read_printed
 from demcal.errors import UserError
 from demcal.stats import rsm, tables
 

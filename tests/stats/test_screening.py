@@ -3,7 +3,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import PAPER, RESPONSE, assert_printed, read_printed
+from paper_digits import PAPER, RESPONSE, assert_printed, read_printed
 from demcal.stats import designs, screening, tables
 
 
