@@ -66,8 +66,9 @@ def half_normal_plot(result, path) -> Path:
     ax.scatter(e["a"], q, color=["tab:orange" if v > 0 else "tab:blue" for v in e["full_effect"]])
     for (_, row), qq in zip(e.iterrows(), q):
         ax.annotate(row["factor"], (row["a"], qq), textcoords="offset points", xytext=(4, -3), fontsize=8)
-    small = e["a"].to_numpy()[: max(2, m // 2)]
-    slope = np.median(q[: len(small)] / np.maximum(small, 1e-12))
+    # reference line through the origin, fitted to the smaller half of the effects (the likely noise)
+    small, qs = e["a"].to_numpy()[: max(2, m // 2)], q[: max(2, m // 2)]
+    slope = float(qs @ small / max(small @ small, 1e-12))
     ax.plot([0, e["a"].max()], [0, slope * e["a"].max()], "k--", lw=1)
     ax.set_xlabel("|effect| (high - low)")
     ax.set_ylabel("half-normal quantile")
