@@ -6,14 +6,13 @@ Image geometry (deterministic, from the particles and pixel_size_m only):
   Column grows with u, so the image's left flank is the pile's negative-u side.
 - the cylinder axis (u = 0) is the middle of the image: the image spans +-(max |u| + radius + margin).
 - the floor z = 0 is the bottom edge of the last row, so floor_row = image.shape[0] - 1.
-- background white (255), spheres black (0) filled discs of their radius, anti-aliased.
+- background white (255), spheres black (0): every pixel whose centre lies inside a sphere's disc.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 import pandas as pd
 
@@ -23,7 +22,7 @@ from demcal.imaging.pile_image import ImageAngleResult, measure_image_angle
 BACKGROUND = 255
 PILE = 0
 MAX_PIXELS = 50_000_000  # a larger image means pixel_size_m was given in the wrong unit
-_SHIFT = 4  # OpenCV fixed-point bits: sphere centres and radii to 1/16 px
+_CHUNK_CELLS = 4_000_000  # spheres x stencil pixels handled per numpy step (memory bound)
 
 
 def front_view_floor_row(image: np.ndarray) -> int:
@@ -68,14 +67,30 @@ def render_front_view(
             "(metres, e.g. a fifth of the particle radius)"
         )
     img = np.full((n_rows, n_cols), BACKGROUND, np.uint8)
-    # pixel (row i, col j) covers u in [(j - n_cols/2) p, ...], z in [(n_rows - 1 - i) p, ...];
-    # OpenCV puts integer coordinates at pixel centres, hence the -0.5
-    cu = (u / pixel_size_m + n_cols / 2 - 0.5) * (1 << _SHIFT)
-    cz = (n_rows - z / pixel_size_m - 0.5) * (1 << _SHIFT)
-    cr = r / pixel_size_m * (1 << _SHIFT)
-    for a, b, rr in zip(np.rint(cu).astype(np.int64), np.rint(cz).astype(np.int64), np.rint(cr).astype(np.int64)):
-        cv2.circle(img, (int(a), int(b)), int(rr), PILE, thickness=cv2.FILLED, lineType=cv2.LINE_AA, shift=_SHIFT)
+    # continuous pixel coordinates: column j spans [j, j+1) (u = 0 at n_cols/2), row i spans
+    # [i, i+1) with the floor z = 0 at n_rows
+    _fill_discs(img, u / pixel_size_m + n_cols / 2, n_rows - z / pixel_size_m, r / pixel_size_m)
     return img
+
+
+def _fill_discs(img: np.ndarray, cx: np.ndarray, cy: np.ndarray, rad: np.ndarray) -> None:
+    """Set to PILE every pixel whose centre lies inside a disc (exact, no anti-aliasing).
+
+    OpenCV's cv2.circle draws discs about one pixel too wide; the pixel-centre test keeps the
+    silhouette true to scale, which the pile height and the toe/crest zones rely on.
+    """
+    k = int(np.ceil(rad.max())) + 1
+    off = np.arange(-k, k + 1)
+    dj, di = (a.ravel() for a in np.meshgrid(off, off))
+    n_rows, n_cols = img.shape
+    chunk = max(1, _CHUNK_CELLS // dj.size)
+    for start in range(0, cx.size, chunk):
+        sl = slice(start, start + chunk)
+        j = np.floor(cx[sl]).astype(np.int64)[:, None] + dj
+        i = np.floor(cy[sl]).astype(np.int64)[:, None] + di
+        inside = (j + 0.5 - cx[sl, None]) ** 2 + (i + 0.5 - cy[sl, None]) ** 2 <= rad[sl, None] ** 2
+        inside &= (j >= 0) & (j < n_cols) & (i >= 0) & (i < n_rows)
+        img[i[inside], j[inside]] = PILE
 
 
 @dataclass(frozen=True)
