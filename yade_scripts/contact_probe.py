@@ -11,15 +11,16 @@
   pair_snapshot one resting contact of every pair at once; dumps each contact's properties
 A pair 'A-B' whose B is a wall material is probed against a flat facet/wall of B.
 """
-import math
 import os
 import sys
 
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # before yade loads OpenMP: idle threads spin otherwise
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from demcal_yade.io import main_guard, write_json_atomic, SimulationFailed  # noqa: E402
 from demcal_yade.scene import prepare, set_time_step  # noqa: E402
 from demcal_yade.engines import standard_engines  # noqa: E402
+from demcal_yade.loop import run_until  # noqa: E402
 
 
 def _bodies_for_pair(pair, ids, walls, radius, gap, y=0.0, plate=False):
@@ -30,11 +31,12 @@ def _bodies_for_pair(pair, ids, walls, radius, gap, y=0.0, plate=False):
         a, b = b, a
     s1 = O.bodies.append(utils.sphere((0, y, 0), radius, material=ids[a]))
     if b in walls or plate:
-        h = 4 * radius  # small square facet pair in the plane x = radius + gap
+        # one triangle whose interior holds the contact point (on a shared edge of two facets
+        # the sphere would touch both and feel twice the stiffness and damping)
+        h = 6 * radius
         x = radius + gap
-        f1 = utils.facet([(x, y - h, -h), (x, y + h, -h), (x, y + h, h)], material=ids[b])
-        f2 = utils.facet([(x, y - h, -h), (x, y + h, h), (x, y - h, h)], material=ids[b])
-        return s1, O.bodies.append([f1, f2]), a, b
+        f = utils.facet([(x, y - h, -h), (x, y + h, -h), (x, y, 2 * h)], material=ids[b])
+        return s1, [O.bodies.append(f)], a, b
     s2 = O.bodies.append(utils.sphere((2 * radius + gap, y, 0), radius, material=ids[b]))
     return s1, [s2], a, b
 
@@ -56,15 +58,9 @@ def probe_restitution(params, outdir, log):
         O.bodies[others[0]].state.vel = (-v / 2, 0, 0)
     rel = lambda: O.bodies[s1].state.vel[0] - (0 if wall else O.bodies[others[0]].state.vel[0])
     v_before = rel()
-    steps_per_chunk = 200
-    touched = False
-    for _ in range(5000):
-        O.run(steps_per_chunk, True)
-        n = sum(1 for i in O.interactions if i.isReal)
-        touched = touched or n > 0
-        if touched and n == 0:
-            break
-    else:
+    # done once the bodies move apart and no longer touch (a collision may fit in one chunk)
+    apart = lambda: rel() * v_before < 0 and not any(i.isReal for i in O.interactions)
+    if not run_until(apart, max_steps=10_000_000, check_every=20):
         raise SimulationFailed("bodies did not separate")
     e = -rel() / v_before
     log(f"{p['pair']}: e = {e:.5f} (set {params['pairs'][p['pair']]['restitution']})")
@@ -88,12 +84,16 @@ def probe_pull_off(params, outdir, log):
     speed = float(p["pull_speed"])
     press = float(p["press_overlap"]) * r
     curve = []
+    pulling = [False]
 
     def record():
+        if not pulling[0]:
+            return  # the press-in phase is not part of the pull-off curve
         ints = [i for i in O.interactions if i.isReal]
         if ints:
             i = ints[0]
-            # force on sphere 1 along +x (towards the other body): >0 attraction, so report -f
+            # force on sphere 1 along +x, i.e. towards the other body: > 0 is attraction, so
+            # -f is the normal force with the usual sign (repulsive > 0)
             curve.append((i.geom.penetrationDepth, -float(O.forces.f(s1)[0])))
 
     __main__._demcal_record = record
@@ -102,14 +102,11 @@ def probe_pull_off(params, outdir, log):
     body.state.vel = (speed, 0, 0)           # press in
     O.run(max(1, int(press / speed / O.dt)), True)
     body.state.vel = (-speed, 0, 0)          # pull off
-    for _ in range(1000):
-        O.run(500, True)
-        if not any(i.isReal for i in O.interactions):
-            break
-    else:
+    pulling[0] = True
+    broken = lambda: not any(i.isReal for i in O.interactions)
+    if not run_until(broken, max_steps=int(10 * press / speed / O.dt), check_every=20):
         raise SimulationFailed("contact never broke")
-    pulled = [c for c in curve if True]
-    f_min = min(f for _, f in pulled)
+    f_min = min(f for _, f in curve)
     log(f"{p['pair']}: most tensile force {f_min:.6e} N")
     write_json_atomic(os.path.join(outdir, "result.json"), {
         "kind": "pull_off", "pair": p["pair"], "pull_off_force_N": -f_min,
@@ -139,14 +136,7 @@ def probe_rolling(params, outdir, log):
     x0 = st.pos[0]
     t_max = 3 * 7 * v0 / (5 * float(params["pairs"][p["pair"]]["rolling_friction"]) * g)
     n_max = int(t_max / O.dt)
-    chunk = 50
-    done = 0
-    while done < n_max:
-        O.run(chunk, True)
-        done += chunk
-        if st.vel[0] <= 0:
-            break
-    else:
+    if not run_until(lambda: st.vel[0] <= 0, max_steps=n_max, check_every=10):
         raise SimulationFailed("sphere never stopped")
     dist = st.pos[0] - x0
     mu_r = float(params["pairs"][p["pair"]]["rolling_friction"])
