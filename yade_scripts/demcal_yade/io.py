@@ -74,3 +74,7 @@ def main_guard(fn):
         log(f"SIMULATION FAILED: {exc}")
         print(f"simulation failed: {exc} (log: {log.path})", file=sys.stderr)
         sys.exit(3)
+    except Exception:  # a bug or bad parameter: keep the traceback in the run's own log
+        import traceback
+        log("SCRIPT ERROR:\n" + traceback.format_exc())
+        sys.exit(1)

@@ -1,0 +1,82 @@
+"""Cross-field checks of a study config (what JSON schema cannot express). Each message names
+the field and the fix; all run before any simulation starts."""
+from __future__ import annotations
+
+from demcal.errors import UserError
+
+
+def _pair_materials(pair):
+    return pair.split("-")
+
+
+def check_consistency(cfg: dict, source="config"):
+    def fail(field, msg):
+        raise UserError(f"{source}: {field}: {msg}")
+
+    mats = cfg.get("materials", {})
+    particle_mats = sorted(m for m, v in mats.items() if v.get("role", "particle") == "particle")
+    wall_mats = sorted(m for m, v in mats.items() if v.get("role") == "wall")
+    for m, v in mats.items():
+        if "young_modulus" not in v and "shear_modulus" not in v:
+            fail(f"materials.{m}", "give young_modulus or shear_modulus (Pa)")
+    for m in cfg.get("particles", {}):
+        if m not in particle_mats:
+            fail(f"particles.{m}", f"no particle material {m!r} in materials (have {particle_mats})")
+    for m in particle_mats:
+        if m not in cfg.get("particles", {}):
+            fail(f"particles", f"material {m!r} has no particle description")
+    for m, p in cfg.get("particles", {}).items():
+        if p.get("shape") == "sphere" and not p["radius_min"] <= p["radius_max"]:
+            fail(f"particles.{m}.radius_min", "must not exceed radius_max")
+    mix = cfg.get("mix", {})
+    for m in mix.get("volume_ratio", {}):
+        if m not in particle_mats:
+            fail(f"mix.volume_ratio.{m}", f"unknown particle material (have {particle_mats})")
+    if mix.get("basis") == "bulk":
+        for m in particle_mats:
+            if m not in mix.get("packing_fraction", {}):
+                fail("mix.packing_fraction", f"basis 'bulk' needs the packing fraction of {m}")
+    pairs = cfg.get("contact", {}).get("pairs", {})
+    for key in pairs:
+        parts = _pair_materials(key)
+        if len(parts) != 2 or any(p not in mats for p in parts):
+            fail(f"contact.pairs.{key}", f"a pair is two material names joined by '-' (have {sorted(mats)})")
+        if "-".join(sorted(parts)) != key:
+            fail(f"contact.pairs.{key}", f"write the pair as {'-'.join(sorted(parts))!r} (names sorted)")
+    needed = set()
+    for i, a in enumerate(particle_mats):
+        for b in particle_mats[i:] + wall_mats:
+            needed.add("-".join(sorted((a, b))))
+    missing = sorted(needed - set(pairs))
+    if missing:
+        fail("contact.pairs", f"missing pair(s) {missing}: every particle-particle and particle-wall "
+                              f"pair needs its properties")
+    dp = cfg.get("contact", {}).get("default_pair")
+    if dp is not None and dp not in pairs:
+        fail("contact.default_pair", f"{dp!r} is not one of contact.pairs")
+    factors = cfg.get("factors", {})
+    for fid, f in factors.items():
+        if f["pair"] not in pairs:
+            fail(f"factors.{fid}.pair", f"{f['pair']!r} is not one of contact.pairs {sorted(pairs)}")
+        if f["parameter"] not in pairs[f["pair"]]:
+            fail(f"factors.{fid}.parameter",
+                 f"pair {f['pair']} has no property {f['parameter']!r} (has {sorted(pairs[f['pair']])})")
+        if not f["low"] < f["high"]:
+            fail(f"factors.{fid}", f"low ({f['low']}) must be below high ({f['high']})")
+    for section in ("screening", "response_surface", "verification"):
+        s = cfg.get(section, {})
+        for fid in s.get("factors", []) or []:
+            if fid not in factors:
+                fail(f"{section}.factors", f"{fid!r} is not a factor id (have {sorted(factors)})")
+    rs = cfg.get("response_surface", {})
+    for fid, rng in (rs.get("ranges") or {}).items():
+        if fid not in factors:
+            fail(f"response_surface.ranges.{fid}", f"not a factor id (have {sorted(factors)})")
+        if not rng["low"] < rng["high"]:
+            fail(f"response_surface.ranges.{fid}", f"low ({rng['low']}) must be below high ({rng['high']})")
+    rt = cfg.get("repose_test", {})
+    if rt and rt.get("wall_material", "steel") not in wall_mats:
+        fail("repose_test.wall_material", f"not a wall material (have {wall_mats})")
+    prof = cfg.get("profile")
+    if prof is not None and prof not in cfg.get("profiles", {}):
+        fail("profile", f"{prof!r} is not defined in profiles ({sorted(cfg.get('profiles', {}))})")

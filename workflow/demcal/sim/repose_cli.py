@@ -1,0 +1,97 @@
+"""`demcal repose`: one cylinder-lifting run in YADE, then both angle measurements.
+
+The workflow's simulation rules call exactly this code path (`run_repose`).
+Writes DIR/result.json (angles, run facts, resolved parameters), DIR/pile.png (rendered front
+view with the fitted flank lines), and DIR/yade/ (params.json, particles.csv, log.txt).
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+from demcal.config import load_config
+from demcal.sim.params import parse_set_options, repose_params
+from demcal.sim.yade_runner import SimulationError, run_script
+
+DEFAULT_VIEWS = (0.0, 45.0, 90.0, 135.0)
+
+
+def add_arguments(p):
+    p.add_argument("--config", default=None, help="study config (default config/config.yaml)")
+    p.add_argument("--profile", required=True, help="fidelity profile: tiny, quick, standard, paper")
+    p.add_argument("--seed", type=int, required=True)
+    p.add_argument("--set", action="append", default=[], metavar="FACTOR=VALUE",
+                   help="a factor's level in actual units, e.g. --set X9=0.53 (repeatable)")
+    p.add_argument("--out", required=True, help="output folder")
+
+
+def measure_pile(particles_csv: Path, out_png: Path) -> dict:
+    """Geometric angle (azimuthal planes) and image angle (rendered front views) of a pile."""
+    from demcal.imaging.pile_image import annotate, write_png
+    from demcal.imaging.render import measure_front_views
+    from demcal.measure.particles import load_particles
+    from demcal.measure.pile_geometry import geometric_angle
+
+    df = load_particles(particles_csv)
+    geo = geometric_angle(df)
+    pixel = float(df["radius"].median()) / 5.0
+    views, images = measure_front_views(df, pixel_size_m=pixel, azimuths_deg=DEFAULT_VIEWS)
+    write_png(out_png, annotate(images[0], views.views[0]))
+    return {
+        "angle_deg": geo.angle_deg,
+        "angle_left_deg": geo.angle_left_deg,
+        "angle_right_deg": geo.angle_right_deg,
+        "angle_spread_deg": geo.spread_deg,
+        "angle_image_deg": views.angle_deg,
+        "angle_image_left_deg": views.angle_left_deg,
+        "angle_image_right_deg": views.angle_right_deg,
+        "angle_image_spread_deg": views.spread_deg,
+        "geometric": geo.to_dict(),
+        "image": views.to_dict(),
+    }
+
+
+def run_repose(cfg: dict, profile: str, seed: int, levels: dict, out: Path) -> dict:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    final = out / "result.json"
+    if final.exists():
+        final.unlink()  # a failed rerun must not leave the old result looking current
+    params = repose_params(cfg, profile, seed, levels)
+    t0 = time.time()
+    sim = run_script("repose.py", params, out / "yade")
+    angles = measure_pile(out / "yade" / "particles.csv", out / "pile.png")
+    result = {
+        **{k: v for k, v in angles.items() if k not in ("geometric", "image")},
+        "n_particles": sim["n_particles"],
+        "n_spheres": sim["n_spheres"],
+        "simulated_time_s": sim["simulated_time_s"],
+        "wall_time_s": time.time() - t0,
+        "yade_wall_time_s": sim["wall_time_s"],
+        "seed": seed,
+        "profile": profile,
+        "factor_levels": params["factor_levels"],
+        "parameters": params,
+        "simulation": sim,
+        "measurement": {"geometric": angles["geometric"], "image": angles["image"]},
+    }
+    tmp = out / f"result.json.tmp{os.getpid()}"
+    tmp.write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
+    os.replace(tmp, final)
+    return result
+
+
+def run(args) -> int:
+    cfg = load_config(args.config)
+    levels = parse_set_options(args.set)
+    try:
+        res = run_repose(cfg, args.profile, args.seed, levels, Path(args.out))
+    except SimulationError as exc:
+        print(f"demcal repose: simulation failed: {exc}")
+        return 3
+    print(f"angle {res['angle_deg']:.2f} deg (image {res['angle_image_deg']:.2f}; left "
+          f"{res['angle_left_deg']:.2f}, right {res['angle_right_deg']:.2f}), "
+          f"{res['n_particles']} particles, {res['wall_time_s']:.1f} s")
+    return 0

@@ -1,0 +1,78 @@
+"""Run a script of yade_scripts/ in Debian's python3 with libyade, opening no network port.
+
+The `yade` launcher starts a Python console on 0.0.0.0:9000 and an XMLRPC server on 0.0.0.0:21000
+for every run; on a shared node that is a remote shell. Debian's /usr/bin/python3 importing the
+`yade` package from libyade's yade-double/py folder runs the same engine with neither.
+"""
+from __future__ import annotations
+
+import functools
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from demcal.errors import UserError
+
+ROOT = Path(__file__).resolve().parents[3]
+YADE_SCRIPTS = ROOT / "yade_scripts"
+SYSTEM_PYTHON = os.environ.get("DEMCAL_YADE_PYTHON", "/usr/bin/python3")
+
+
+@functools.lru_cache(maxsize=1)
+def yade_pythonpath() -> str:
+    """libyade's yade-double/py folder, from dpkg (fallback: the usual Debian path)."""
+    try:
+        out = subprocess.run(["dpkg", "-L", "libyade"], capture_output=True, text=True, check=True).stdout
+        for line in out.splitlines():
+            if line.endswith("yade-double/py"):
+                return line
+    except (OSError, subprocess.CalledProcessError):
+        pass
+    guess = "/usr/lib/x86_64-linux-gnu/yade-double/py"
+    if Path(guess).is_dir():
+        return guess
+    raise UserError("YADE is not installed: run `make setup` (apt-get install -y yade)")
+
+
+class SimulationError(RuntimeError):
+    def __init__(self, message, log_path):
+        super().__init__(message)
+        self.log_path = log_path
+
+
+def yade_env() -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = yade_pythonpath()
+    env["OMP_NUM_THREADS"] = "1"   # -j1 is bit-reproducible and OpenMP gains little here
+    env.pop("PYTHONHOME", None)
+    return env
+
+
+def run_script(script: str, params: dict, outdir: Path, timeout=None) -> dict:
+    """Write params.json, run yade_scripts/<script>, return its result.json.
+
+    Raises SimulationError (with the log path) when the script fails; then no result.json exists.
+    """
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    params_path = outdir / "params.json"
+    params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
+    cmd = [SYSTEM_PYTHON, str(YADE_SCRIPTS / script), str(params_path), str(outdir)]
+    with open(outdir / "yade_stdout.txt", "w") as out:
+        proc = subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, env=yade_env(), timeout=timeout)
+    result = outdir / "result.json"
+    log = outdir / "log.txt"
+    if proc.returncode != 0 or not result.exists():
+        tail = ""
+        for f in (log, outdir / "yade_stdout.txt"):
+            if f.exists():
+                lines = f.read_text(errors="replace").strip().splitlines()
+                tail = "\n".join(lines[-15:])
+                if tail:
+                    break
+        if result.exists():
+            result.unlink()
+        raise SimulationError(f"{script} failed (exit {proc.returncode}); log {log}:\n{tail}", log)
+    return json.loads(result.read_text())

@@ -1,0 +1,36 @@
+"""Put generated particles into YADE and read the state back."""
+
+
+def add_particles(particles, material_ids, discretization):
+    """Append spheres/clumps. `discretization` makes YADE integrate clump mass and inertia on a
+    grid, so overlapping members are not counted twice (appendClumped sums them otherwise)."""
+    from yade import O, utils
+    for p in particles:
+        mat = material_ids[p.material]
+        spheres = [utils.sphere(tuple(map(float, s[:3])), float(s[3]), material=mat) for s in p.spheres]
+        if p.is_clump:
+            O.bodies.appendClumped(spheres, discretization=int(discretization))
+        else:
+            O.bodies.append(spheres[0])
+
+
+def sphere_rows(material_names):
+    """(id, x, y, z, radius, material, clump_id) for every sphere; clump_id -1 for free spheres."""
+    from yade import O, Sphere
+    rows = []
+    for b in O.bodies:
+        if b is None or not isinstance(b.shape, Sphere):
+            continue
+        x, y, z = b.state.pos
+        rows.append((b.id, float(x), float(y), float(z), float(b.shape.radius),
+                     material_names[b.material.id], b.clumpId if b.isClumpMember else -1))
+    return rows
+
+
+PARTICLE_COLUMNS = ("id", "x", "y", "z", "radius", "material", "clump_id")
+
+
+def dynamic_bodies():
+    """Free spheres and clumps (not clump members, not walls): the bodies Newton moves."""
+    from yade import O
+    return [b for b in O.bodies if b is not None and b.dynamic and not b.isClumpMember]
