@@ -75,10 +75,10 @@ profile: standard
 # moduli (the time step grows with its square root); lift_speed_factor multiplies the lift speed.
 profiles:
   tiny:     {particle_scale: 1.0, geometry_scale: 0.7, stiffness_reduction: 100, lift_speed_factor: 100,
-             dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_kinetic_ratio: 1.0e-3}
+             dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_speed_fraction: 0.1, rest_moving_fraction: 0.02}
   quick:    {particle_scale: 2.5, geometry_scale: 1.25, stiffness_reduction: 100, lift_speed_factor: 20,
-             dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_kinetic_ratio: 1.0e-3}
+             dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_speed_fraction: 0.1, rest_moving_fraction: 0.02}
   standard: {particle_scale: 2.0, geometry_scale: 1.25, stiffness_reduction: 100, lift_speed_factor: 10,
-             dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_kinetic_ratio: 1.0e-3}
+             dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_speed_fraction: 0.1, rest_moving_fraction: 0.02}
   paper:    {particle_scale: 1.0, geometry_scale: 1.0, stiffness_reduction: 1, lift_speed_factor: 1,
-             dt_safety: 0.3, settle_max_time: 3.0, rest_max_time: 10.0, rest_kinetic_ratio: 1.0e-4}
+             dt_safety: 0.3, settle_max_time: 3.0, rest_max_time: 10.0, rest_speed_fraction: 0.02, rest_moving_fraction: 0.01}

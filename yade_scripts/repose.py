@@ -60,7 +60,7 @@ def run(params, outdir, log):
     cylinder = build_cylinder(radius, cyl_height, rp.get("cylinder_segments", 24), wall_id)
     add_particles(particles, ids, num.get("clump_discretization", 12))
     watch = model.bodies_needing_update(O.bodies) + [floor] + list(cylinder)
-    wd = Watchdog(g, domain_radius=float(num.get("domain_radius_factor", 10)) * radius,
+    wd = Watchdog(g, domain_radius=float(num.get("domain_radius_factor", 20)) * radius,
                   domain_top=3 * column_top, blowup_factor=float(num.get("blowup_factor", 2.0)),
                   check_every=int(num.get("check_every", 200)))
     O.engines = standard_engines(model, gravity=(0, 0, -g),
@@ -69,7 +69,11 @@ def run(params, outdir, log):
     spheres = [b for b in O.bodies if b is not None and type(b.shape).__name__ == "Sphere"]
     d_mean = 2 * sum(b.shape.radius for b in spheres) / len(spheres)
     wd.calibrate(d_mean)
-    rest_ratio = float(num["rest_kinetic_ratio"])
+    # at rest: at most rest_moving_fraction of the particles move faster than
+    # rest_speed_fraction x sqrt(g d), the speed of a fall through a fraction of a diameter
+    v_rest = float(num.get("rest_speed_fraction", 0.05)) * math.sqrt(g * d_mean)
+    moving_max = float(num.get("rest_moving_fraction", 0.01))
+    at_rest = lambda: wd.moving_fraction(v_rest) <= moving_max
     log(f"dt = {dt:.3e} s ({num['dt_safety']} x P-wave), {len(spheres)} spheres, "
         f"{len(dynamic_bodies())} particles")
 
@@ -79,13 +83,16 @@ def run(params, outdir, log):
                        max_steps=int(max_time / O.dt) + 1, check_every=wd.check_every)
         wd.raise_if_tripped()
         if not ok and fail_if_capped:
-            raise SimulationFailed(f"never came to rest: {name} still moving after {max_time} s "
-                                   f"simulated (kinetic ratio {wd.kinetic_ratio():.3g} > {rest_ratio})")
-        log(f"{name}: {O.time - t0:.3f} s simulated, kinetic ratio {wd.kinetic_ratio():.3g}")
+            raise SimulationFailed(
+                f"never came to rest: {name} still moving after {max_time} s simulated "
+                f"({100 * wd.moving_fraction(v_rest):.1f} % of particles faster than {v_rest:.3g} m/s, "
+                f"allowed {100 * moving_max:.1f} %)")
+        log(f"{name}: {O.time - t0:.3f} s simulated, {100 * wd.moving_fraction(v_rest):.1f} % moving, "
+            f"kinetic ratio {wd.kinetic_ratio():.3g}")
         return O.time - t0
 
     # 2. settle
-    t_settle = phase("settle", lambda: wd.kinetic_ratio() < rest_ratio,
+    t_settle = phase("settle", at_rest,
                      float(num["settle_max_time"]), min_time=float(num.get("settle_min_time", 0.05)))
     # 3. lift: the rim must clear the top of the pile
     top = max(b.state.pos[2] + b.shape.radius for b in spheres)
@@ -100,7 +107,7 @@ def run(params, outdir, log):
         # out of the way: stop it, and stop it from touching the pile again
         O.bodies[fid].state.vel = (0, 0, 0)
     # 4. rest
-    t_rest = phase("rest", lambda: wd.kinetic_ratio() < rest_ratio, float(num["rest_max_time"]),
+    t_rest = phase("rest", at_rest, float(num["rest_max_time"]),
                    min_time=float(num.get("rest_min_time", 0.05)))
 
     rows = sphere_rows(names)
@@ -112,6 +119,7 @@ def run(params, outdir, log):
         "simulated_time_s": O.time, "settle_time_s": t_settle, "lift_time_s": t_lift,
         "rest_time_s": t_rest, "steps": O.iter, "dt_s": O.dt,
         "final_kinetic_ratio": wd.kinetic_ratio(), "pile_height_m": pile_top,
+        "final_moving_fraction": wd.moving_fraction(v_rest), "rest_speed_m_s": v_rest,
         "wall_time_s": time.time() - t_wall,
     })
     log(f"done: {O.iter} steps, {O.time:.3f} s simulated, {time.time() - t_wall:.1f} s wall")

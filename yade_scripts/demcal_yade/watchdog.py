@@ -38,6 +38,29 @@ class Watchdog:
         __main__._demcal_watchdog = self.check
         return PyRunner(command="_demcal_watchdog()", iterPeriod=self.check_every, label="demcalWatchdog")
 
+    def moving_fraction(self, speed):
+        """Fraction of the pile's particles faster than `speed`. The pile is the particles that
+        touch another particle; a lone sphere rolling out over the floor is not part of it (the
+        lab's photo and line fit ignore it too) and may take long to stop."""
+        from yade import O
+        owner = {}
+        for b in O.bodies:
+            if b is not None and b.isClumpMember:
+                owner[b.id] = b.clumpId
+        particle_ids = {b.id for b in dynamic_bodies()}
+        in_pile = set()
+        for i in O.interactions:
+            if not i.isReal:
+                continue
+            a, c = owner.get(i.id1, i.id1), owner.get(i.id2, i.id2)
+            if a in particle_ids and c in particle_ids and a != c:
+                in_pile.add(a)
+                in_pile.add(c)
+        if not in_pile:
+            return 1.0
+        fast = sum(1 for bid in in_pile if O.bodies[bid].state.vel.norm() > speed)
+        return fast / len(in_pile)
+
     def kinetic_ratio(self):
         from yade import utils
         return utils.kineticEnergy() / self.energy_scale

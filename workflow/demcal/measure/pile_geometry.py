@@ -68,6 +68,7 @@ class GeometricAngleResult:
     bin_width_m: float
     toe_fraction: float
     crest_fraction: float
+    skipped: list = field(default_factory=list)  # why a diameter could not be fitted
 
     def to_dict(self) -> dict:
         """JSON-ready summary (no profile arrays)."""
@@ -82,6 +83,7 @@ class GeometricAngleResult:
             "toe_fraction": self.toe_fraction,
             "crest_fraction": self.crest_fraction,
             "planes": [vars(p) for p in self.planes],
+            "skipped": list(self.skipped),
             "half_planes": [
                 {"azimuth_deg": hp.azimuth_deg, "pile_height_m": hp.pile_height_m, **hp.fit.to_dict()}
                 for hp in self.half_planes
@@ -142,19 +144,29 @@ def geometric_angle(
     step = 360.0 / n_half_planes
     half_planes: list[HalfPlaneProfile] = []
     planes: list[PlaneAngles] = []
+    skipped: list[str] = []
     for k in range(n_diam):
         phi = first_azimuth_deg + k * step
-        fits = {}
-        for side, az in (("right", phi), ("left", phi + 180.0)):
-            r, h = surface_profile(x, y, top, azimuth_deg=az, slab_thickness_m=slab, bin_width_m=bw)
-            height = float(h.max()) if h.size else 0.0
-            fit = fit_flank(
-                r, h, pile_height=height, toe_fraction=toe_fraction, crest_fraction=crest_fraction,
-                what=f"geometric profile, half-plane at azimuth {az % 360:g} deg",
-            )
-            fits[side] = fit
-            half_planes.append(HalfPlaneProfile(az % 360.0, r, h, height, fit))
+        fits, profiles = {}, {}
+        try:
+            for side, az in (("right", phi), ("left", phi + 180.0)):
+                r, h = surface_profile(x, y, top, azimuth_deg=az, slab_thickness_m=slab, bin_width_m=bw)
+                height = float(h.max()) if h.size else 0.0
+                fits[side] = fit_flank(
+                    r, h, pile_height=height, toe_fraction=toe_fraction, crest_fraction=crest_fraction,
+                    what=f"geometric profile, half-plane at azimuth {az % 360:g} deg",
+                )
+                profiles[side] = HalfPlaneProfile(az % 360.0, r, h, height, fits[side])
+        except UserError as exc:
+            # a steep or ragged flank can leave too few surface bins in one plane; the other
+            # planes still measure the pile, and the skip is reported, never hidden
+            skipped.append(str(exc))
+            continue
+        half_planes += [profiles["right"], profiles["left"]]
         planes.append(PlaneAngles(phi % 360.0, fits["left"].angle_deg, fits["right"].angle_deg))
+    if len(planes) * 2 < n_diam:
+        raise UserError(f"geometric angle: only {len(planes)} of {n_diam} diameters could be fitted; "
+                        + "; ".join(skipped))
 
     all_angles = np.array([hp.angle_deg for hp in half_planes])
     return GeometricAngleResult(
@@ -169,4 +181,5 @@ def geometric_angle(
         bin_width_m=bw,
         toe_fraction=toe_fraction,
         crest_fraction=crest_fraction,
+        skipped=skipped,
     )

@@ -6,9 +6,10 @@ for equal spheres and sphere-wall contacts) a rolling contact resists with M = m
 is EDEM's constant torque. The Ip2 sets maxBendPl = eta * Rmean, so eta = mu_r of the default pair;
 other pairs get maxBendPl from the pair updater.
 
-The spring stiffness is one scalar in YADE's Ip2 (krot). We use the rule of Ai et al. (2011),
-kr = 2.25 * kn * mu_r^2 * R*^2, with kn the Hertz tangent stiffness of the default pair at a
-reference overlap (`rolling_reference_overlap` x R*, default 1 %), all given in settings. Only the
+The spring stiffness follows Ai et al. (2011), kr = 2.25 * kn * mu_r^2 * R*^2, with kn the Hertz
+tangent stiffness at a reference radius and overlap (`reference_radius`,
+`reference_effective_modulus`, `rolling_reference_overlap` x R*, default 1 %) and mu_r of the
+pair itself (Ip2's scalar krot for the default pair, the pair updater for the others). Only the
 pre-rolling (elastic) stage depends on it; the rolling (plastic) torque does not.
 """
 import math
@@ -38,4 +39,5 @@ class ConstantTorqueRolling(Mechanism):
 
     def interaction_overrides(self, pair, r_eff, r_roll):
         mu_r = float(self.model.pairs[pair]["rolling_friction"])
-        return {"maxBendPl": mu_r * r_roll}
+        # kr from the pair's own mu_r, so no pair's stiffness depends on another pair's factor
+        return {"maxBendPl": mu_r * r_roll, "kr": self.rolling_stiffness(mu_r)}
