@@ -98,11 +98,17 @@ def probe_pull_off(params, outdir, log):
 
     __main__._demcal_record = record
     O.engines = O.engines + [PyRunner(command="_demcal_record()", iterPeriod=1)]
+    # press in and pull back fast, then slow for the last 30 % of the overlap, where the contact
+    # breaks: the viscous force (~ speed) would otherwise add to the measured pull-off
     body = O.bodies[s1]
-    body.state.vel = (speed, 0, 0)           # press in
-    O.run(max(1, int(press / speed / O.dt)), True)
-    body.state.vel = (-speed, 0, 0)          # pull off
+    fast = 10 * speed
+    body.state.vel = (fast, 0, 0)
+    O.run(max(1, int(press / fast / O.dt)), True)
+    body.state.vel = (-fast, 0, 0)
     pulling[0] = True
+    overlap = lambda: max((i.geom.penetrationDepth for i in O.interactions if i.isReal), default=-1.0)
+    run_until(lambda: overlap() < 0.3 * press, max_steps=int(10 * press / fast / O.dt), check_every=5)
+    body.state.vel = (-speed, 0, 0)
     broken = lambda: not any(i.isReal for i in O.interactions)
     if not run_until(broken, max_steps=int(10 * press / speed / O.dt), check_every=20):
         raise SimulationFailed("contact never broke")

@@ -56,3 +56,26 @@ def test_each_factor_reaches_exactly_its_pair(tmp_path):
                         assert v != pytest.approx(ref[other][f], rel=1e-9), (pair, prop, f)
                     else:
                         assert v == pytest.approx(ref[other][f], rel=1e-12), (pair, prop, other, f)
+
+
+def test_yade_pull_off_curve_follows_the_stated_model(tmp_path):
+    """What YADE computes is Hertz minus the constant JKR pull-off (the model whose error against
+    JKR is stated in README), not something else."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "yade_scripts"))
+    from demcal_yade import jkr
+
+    params = probe_params("pull_off", "RRS-RRS")
+    res = run_probe(params, tmp_path)
+    m = params["materials"]["RRS"]
+    e_eff = jkr.effective_modulus(m["young_modulus"], m["poisson_ratio"], m["young_modulus"], m["poisson_ratio"])
+    r_eff = res["radius"] / 2
+    gamma = res["surface_energy"]
+    f_po = jkr.pull_off_force(gamma, r_eff)
+    checked = 0
+    for d, f in zip(res["curve_overlap_m"], res["curve_force_N"]):
+        if d > 0:
+            assert f == pytest.approx(jkr.model_force(d, gamma, r_eff, e_eff), rel=0.01, abs=0.01 * f_po)
+            checked += 1
+    assert checked > 100
