@@ -94,6 +94,11 @@ def run(params, outdir, log):
     # 2. settle
     t_settle = phase("settle", at_rest,
                      float(num["settle_max_time"]), min_time=float(num.get("settle_min_time", 0.05)))
+    if "benchmark_steps" in num:   # benchmarks/repose_throughput.py: time engine variants here
+        from demcal_yade.throughput import measure
+        write_json_atomic(os.path.join(outdir, "throughput.json"),
+                          measure(model, list(O.engines), int(num["benchmark_steps"]), (0, 0, -g)))
+        log("throughput measured")
     # 3. lift: the rim must clear the top of the pile
     top = max(b.state.pos[2] + b.shape.radius for b in spheres)
     v_lift = float(rp["lift_speed"])

@@ -196,9 +196,18 @@ def measure_image_angle(
     apex_col = float(cols[h == height].mean())  # middle of a flat top
     fits: dict[str, FlankFit] = {}
     lines: dict[str, Line] = {}
+    on = filled > 0
+    pile_rows = np.flatnonzero(on.any(axis=1))
     for side, sel, sign in (("left", cols < apex_col, -1.0), ("right", cols > apex_col, 1.0)):
         s = sign * (cols[sel] - apex_col)  # outward distance from the apex, px
-        fit = fit_flank(s, h[sel], pile_height=height, toe_fraction=toe_fraction,
+        # plus the outermost pile pixel of every row on this side: a steep flank has few columns
+        side_cols = [np.flatnonzero(on[r, :int(apex_col)]) if sign < 0 else
+                     np.flatnonzero(on[r, int(apex_col) + 1:]) + int(apex_col) + 1 for r in pile_rows]
+        outer = np.array([(c.min() if sign < 0 else c.max()) if c.size else np.nan for c in side_cols])
+        ok = np.isfinite(outer)
+        s = np.concatenate([s, sign * (outer[ok] - apex_col)])
+        hh = np.concatenate([h[sel], (floor + 1 - pile_rows[ok]).astype(float)])
+        fit = fit_flank(s, hh, pile_height=height, toe_fraction=toe_fraction,
                         crest_fraction=crest_fraction, what=f"{side} flank of the image")
         fits[side] = fit
         lines[side] = _line_in_image(fit, apex_col, sign, floor, height)

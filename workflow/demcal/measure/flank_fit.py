@@ -46,7 +46,7 @@ class FlankFit:
     slope: float
     intercept: float
     n_points: int
-    rms_residual: float  # vertical RMS residual, in the unit of h
+    rms_residual: float  # RMS distance of the points from the line, in the unit of h
     r_squared: float
     h_low: float  # zone limits actually used (height)
     h_high: float
@@ -73,7 +73,7 @@ def fit_flank(
     crest_fraction: float = DEFAULT_CREST_FRACTION,
     what: str = "flank",
 ) -> FlankFit:
-    """Least-squares line through the flank points between toe and crest zone.
+    """Total-least-squares line through the flank points between toe and crest zone.
 
     Heights are the dependent variable because both the image edge (top pixel of each
     column) and the particle profile (top of each radial bin) are sampled at given s.
@@ -87,18 +87,28 @@ def fit_flank(
         raise UserError(f"{what}: pile height is {pile_height}; no pile to measure")
     keep = zone_mask(h, pile_height, toe_fraction, crest_fraction) & np.isfinite(s) & np.isfinite(h)
     s_fit, h_fit = s[keep], h[keep]
-    if s_fit.size < MIN_FIT_POINTS or np.ptp(s_fit) == 0:
+    if s_fit.size < MIN_FIT_POINTS or (np.ptp(s_fit) == 0 and np.ptp(h_fit) == 0):
         raise UserError(
             f"{what}: only {s_fit.size} surface point(s) between {toe_fraction:g} and "
             f"{crest_fraction:g} of the pile height; need at least {MIN_FIT_POINTS} at different "
             "positions (use a finer pixel size / bin width, or wider toe/crest fractions)"
         )
-    slope, intercept = np.polyfit(s_fit, h_fit, 1)
-    resid = h_fit - (slope * s_fit + intercept)
-    ss_res = float(np.sum(resid**2))
-    ss_tot = float(np.sum((h_fit - h_fit.mean()) ** 2))
+    # total least squares (principal axis of the points): a flank may be anywhere from flat
+    # to vertical (a cohesive pile standing like a column), and h-on-s regression fails there
+    sm, hm = s_fit.mean(), h_fit.mean()
+    cov = np.cov(np.vstack([s_fit - sm, h_fit - hm]))
+    evals, evecs = np.linalg.eigh(cov)
+    ds, dh = evecs[:, np.argmax(evals)]
+    slope = dh / ds if abs(ds) > 1e-12 * abs(dh) else -1e12 * np.sign(dh * ds or 1.0)
+    slope = float(np.clip(slope, -1e12, 1e12))
+    intercept = float(hm - slope * sm)
+    normal = np.array([-dh, ds])
+    perp = (np.vstack([s_fit - sm, h_fit - hm]).T @ normal)
+    ss_res = float(np.sum(perp ** 2))
+    ss_tot = float(np.sum((s_fit - sm) ** 2 + (h_fit - hm) ** 2))
+    resid = perp
     return FlankFit(
-        angle_deg=math.degrees(math.atan(-slope)),
+        angle_deg=math.degrees(math.atan(abs(slope))) * (1.0 if slope <= 0 else -1.0),
         slope=float(slope),
         intercept=float(intercept),
         n_points=int(s_fit.size),

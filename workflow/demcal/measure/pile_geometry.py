@@ -106,7 +106,14 @@ def surface_profile(
     np.maximum.at(h, idx, top[sel])
     occupied = np.isfinite(h)
     centres = (np.arange(h.size) + 0.5) * bin_width_m
-    return centres[occupied], h[occupied]
+    # plus, per height bin, the outermost sphere: samples a steep flank as densely as a flat one
+    zi = np.floor(top[sel] / bin_width_m).astype(np.int64)
+    outer = np.full(zi.max() + 1, -np.inf)
+    np.maximum.at(outer, zi, r[sel])
+    has = np.isfinite(outer)
+    heights = (np.arange(outer.size) + 0.5) * bin_width_m
+    return (np.concatenate([centres[occupied], outer[has]]),
+            np.concatenate([h[occupied], heights[has]]))
 
 
 def geometric_angle(
