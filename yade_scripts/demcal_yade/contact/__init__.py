@@ -165,6 +165,7 @@ class PairUpdater:
         self.model = model
         self.body_ids = list(body_ids)
         self.cache = {}
+        self.by_ids = {}
 
     def engine(self):
         import __main__
@@ -178,22 +179,25 @@ class PairUpdater:
         from yade import O
         bodies = O.bodies
         names = self.model.material_names
-        seen = set()
+        by_ids = self.by_ids
         for bid in self.body_ids:
             for i in O.interactions.withBody(bid):
                 if not i.isReal:
                     continue
                 key = (i.id1, i.id2)
-                if key in seen:
-                    continue
-                seen.add(key)
-                m1 = names[bodies[i.id1].material.id]
-                m2 = names[bodies[i.id2].material.id]
-                r_eff, r_roll = contact_radii(i, bodies)
-                ck = (pair_key(m1, m2), r_eff, r_roll)
-                attrs = self.cache.get(ck)
+                attrs = by_ids.get(key)
                 if attrs is None:
-                    attrs = self.cache[ck] = self.model.overrides_for(ck[0], r_eff, r_roll)
+                    # bodies keep their material and radius, so the overrides of an id pair are
+                    # computed once; only a contact's phys is new each time it re-forms
+                    m1 = names[bodies[i.id1].material.id]
+                    m2 = names[bodies[i.id2].material.id]
+                    r_eff, r_roll = contact_radii(i, bodies)
+                    ck = (pair_key(m1, m2), r_eff, r_roll)
+                    attrs = self.cache.get(ck)
+                    if attrs is None:
+                        attrs = self.cache[ck] = list(self.model.overrides_for(ck[0], r_eff, r_roll).items())
+                    by_ids[key] = attrs
                 phys = i.phys
-                for k, v in attrs.items():
-                    setattr(phys, k, v)
+                for k, v in attrs:
+                    if getattr(phys, k) != v:   # reading is cheaper than writing through boost
+                        setattr(phys, k, v)
