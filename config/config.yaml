@@ -82,3 +82,58 @@ profiles:
              dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_kinetic_ratio: 1.0e-3}
   paper:    {particle_scale: 1.0, geometry_scale: 1.0, stiffness_reduction: 1, lift_speed_factor: 1,
              dt_safety: 0.3, settle_max_time: 3.0, rest_max_time: 10.0, rest_kinetic_ratio: 1.0e-4}
+
+# Compressed-mat bending verification (paper: pressed at 100 mm/min to 20 kN, held 60 s; bending
+# strength simulated 50,300 Pa vs measured 51,009 Pa, R2 0.976 between the curves). The paper
+# prints neither the mould nor the bending rig; the defaults below are stated assumptions:
+#  - the 20 kN act on a 100 x 100 mm seedling-tray mould (lab_mould_*): 2.0 MPa. The simulated
+#    specimen mould (mould_*) is pressed at that same pressure, so max force = 2.0 MPa x its area.
+#  - a 100 x 40 mm specimen, span 80 mm, 5 mm radius supports and loading pin (a small 3-point rig),
+#    loading at 10 mm/min (common for soft mats; the paper gives no speed).
+#  - fill_height: settled loose substrate before pressing; with 2-3 mm RRS spheres and ~10 mm RHB
+#    husks it gives a mat 4-6 particle diameters thick.
+bending_test:
+  lab_mould_length: 0.100        # m
+  lab_mould_width: 0.100         # m
+  max_force: 20000.0             # N on the lab mould (the paper's 20 kN)
+  ram_speed: 1.6667e-3           # m/s (100 mm/min); unloading at the same speed
+  hold_time: 60.0                # s in the lab (simulated hold: bending_profiles.*.hold_time)
+  pressure_follows_stiffness: true   # press at lab pressure / stiffness_reduction (same p/E*)
+  mould_length: 0.100            # m, specimen mould along the span
+  mould_width: 0.040             # m
+  fill_height: 0.040             # m, settled loose fill before pressing
+  settled_solid_fraction: 0.5    # solid volume = fraction x mould area x fill_height
+  wall_material: steel
+  span: 0.080                    # m, between the support pin axes
+  support_radius: 0.005          # m
+  pin_radius: 0.005              # m, loading pin
+  loading_speed: 1.6667e-4       # m/s (10 mm/min)
+  stop_drop_fraction: 0.3        # stop when the load fell to this fraction of the peak
+  max_deflection_factor: 0.6     # ... or when the pin travelled this x mat thickness
+  bonds:                         # compaction bonds, contact mechanism `compaction_bonds`:
+    bond_factor: 1.0             # F_n,max = bond_factor (1.5 pi gamma R* + force_factor F_hold)
+    force_factor: 0.02           # fraction of the end-of-hold contact force (lab scale) -> strength
+    shear_ratio: 1.0             # F_s,max / F_n,max
+    reach: 1.0                   # bond contacts (1.0) or also gaps up to (reach-1) x radii
+  measured_strength_Pa: 51009.0  # paper, measured
+  paper_simulated_strength_Pa: 50300.0
+  paper_r2: 0.976
+  measured_curve_csv: null       # optional CSV (displacement_m, stress_Pa) for R2
+
+# Fidelity profiles of the mat sequence (the particle_scale and stiffness_reduction of `profiles`
+# apply unless overridden here). geometry_scale multiplies mould, fill, span and pin radii; the
+# speed factors multiply ram and loading-pin speeds; times are simulated seconds. A mat is only
+# 4-6 particles thick, so quick and standard keep particle_scale 1 (no coarse graining).
+bending_profiles:
+  tiny:     {geometry_scale: 0.6, ram_speed_factor: 100, loading_speed_factor: 300,
+             hold_time: 0.05, settle_time: 0.15, unload_rest_time: 0.03, eject_time: 0.05,
+             dt_safety: 0.3, newton_damping: 0.3, record_every: 20, check_every: 20, smoothing_window: 5}
+  quick:    {particle_scale: 1.0, geometry_scale: 0.8, ram_speed_factor: 50, loading_speed_factor: 200,
+             hold_time: 0.1, settle_time: 0.2, unload_rest_time: 0.05, eject_time: 0.08,
+             dt_safety: 0.3, newton_damping: 0.3, record_every: 20, check_every: 20, smoothing_window: 5}
+  standard: {particle_scale: 1.0, geometry_scale: 1.0, ram_speed_factor: 20, loading_speed_factor: 100,
+             hold_time: 0.2, settle_time: 0.3, unload_rest_time: 0.08, eject_time: 0.1,
+             dt_safety: 0.3, newton_damping: 0.3, record_every: 20, check_every: 20, smoothing_window: 7}
+  paper:    {geometry_scale: 1.0, ram_speed_factor: 1, loading_speed_factor: 1,
+             hold_time: 1.0, settle_time: 0.5, unload_rest_time: 0.2, eject_time: 0.2,
+             dt_safety: 0.3, newton_damping: 0.3, record_every: 50, check_every: 50, smoothing_window: 9}

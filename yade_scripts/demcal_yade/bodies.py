@@ -3,15 +3,19 @@
 
 def add_particles(particles, material_ids, discretization):
     """Append spheres/clumps. `discretization` makes YADE integrate clump mass and inertia on a
-    grid, so overlapping members are not counted twice (appendClumped sums them otherwise)."""
+    grid, so overlapping members are not counted twice (appendClumped sums them otherwise).
+    Returns, per particle, the list of its sphere body ids (in creation order)."""
     from yade import O, utils
+    ids = []
     for p in particles:
         mat = material_ids[p.material]
         spheres = [utils.sphere(tuple(map(float, s[:3])), float(s[3]), material=mat) for s in p.spheres]
         if p.is_clump:
-            O.bodies.appendClumped(spheres, discretization=int(discretization))
+            _, members = O.bodies.appendClumped(spheres, discretization=int(discretization))
+            ids.append(list(members))
         else:
-            O.bodies.append(spheres[0])
+            ids.append([O.bodies.append(spheres[0])])
+    return ids
 
 
 def sphere_rows(material_names):

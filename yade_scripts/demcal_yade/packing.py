@@ -176,3 +176,52 @@ def fill_cylinder_to_volume(seed, species, counts, radius, z_min, solid_fraction
         except ValueError:
             phi /= 1.15
     raise ValueError("packing: particles do not fit in the cylinder even when loosely stacked")
+
+
+def fill_box(rng, species, counts, half_x, half_y, z_min, z_max, max_attempts=2000):
+    """Place counts[material] particles of each species inside the box |x| < half_x,
+    |y| < half_y, z_min < z < z_max (a rectangular mould centred on the z axis). Same rules as
+    fill_cylinder: largest first, overlap-free, uniformly random position and orientation.
+    Raises ValueError when the region is too small for the particles."""
+    order = [s for s in species for _ in range(counts[s.material])]
+    order = [order[i] for i in rng.permutation(len(order))]
+    order.sort(key=lambda s: -s.max_extent())
+    r_max_sphere = max(float(s.radius_max if s.kind == "sphere" else s.template[:, 3].max())
+                       for s in species)
+    grid = _Grid(2 * r_max_sphere)
+    placed = []
+    for n, sp in enumerate(order):
+        body = sp.draw(rng)
+        for _ in range(max_attempts):
+            centre = np.array([rng.uniform(-half_x, half_x), rng.uniform(-half_y, half_y),
+                               rng.uniform(z_min, z_max)])
+            world = body.copy()
+            world[:, :3] += centre
+            r = world[:, 3]
+            if np.any(np.abs(world[:, 0]) + r > half_x) or np.any(np.abs(world[:, 1]) + r > half_y) \
+                    or np.any(world[:, 2] - r < z_min) or np.any(world[:, 2] + r > z_max):
+                continue
+            if not grid.overlaps(world):
+                grid.add(world)
+                placed.append(Particle(sp.material, world, is_clump=sp.kind == "clump"))
+                break
+        else:
+            raise ValueError(f"packing: could not place particle {n + 1} of {len(order)} "
+                             f"({sp.material}) in the box; make the box taller")
+    return placed
+
+
+def fill_box_to_volume(seed, species, counts, half_x, half_y, z_min, solid_fraction=0.3, max_tries=8):
+    """fill_box into a column whose height holds the particles at `solid_fraction`; on failure
+    the column is made 15 % taller and filled again from the same seed (deterministic).
+    Returns (particles, column top)."""
+    solid = sum(counts[s.material] * s.mean_solid_volume() for s in species)
+    phi = solid_fraction
+    for _ in range(max_tries):
+        height = solid / (4 * half_x * half_y * phi)
+        try:
+            return fill_box(np.random.default_rng(seed), species, counts, half_x, half_y,
+                            z_min, z_min + height), z_min + height
+        except ValueError:
+            phi /= 1.15
+    raise ValueError("packing: particles do not fit in the box even when loosely stacked")

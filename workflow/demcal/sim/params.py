@@ -126,3 +126,73 @@ def repose_params(cfg: dict, profile: str, seed: int, levels: dict | None = None
                        ("particle_scale", "geometry_scale", "stiffness_reduction", "lift_speed_factor")}
     out["numerics"].setdefault("check_every", 200)
     return out
+
+
+BENDING_SCALING_KEYS = ("particle_scale", "stiffness_reduction", "geometry_scale",
+                        "ram_speed_factor", "loading_speed_factor")
+
+
+def bending_profile(cfg: dict, profile: str) -> dict:
+    """The mat profile: `profiles.NAME` (particle_scale, stiffness_reduction, dt_safety) overlaid
+    with `bending_profiles.NAME` (geometry, speeds, simulated times, numerics)."""
+    prof = profile_settings(cfg, profile)
+    try:
+        bprof = copy.deepcopy(cfg["bending_profiles"][profile])
+    except KeyError:
+        raise UserError(f"profile {profile!r} has no mat settings; config.bending_profiles has "
+                        f"{sorted(cfg.get('bending_profiles', {}))}") from None
+    merged = {k: prof[k] for k in ("particle_scale", "stiffness_reduction", "dt_safety") if k in prof}
+    merged.update(bprof)
+    return merged
+
+
+def bending_params(cfg: dict, profile: str, seed: int, levels: dict | None = None) -> dict:
+    """Parameter JSON of yade_scripts/bending.py.
+
+    Scaling of the mat sequence: geometry_scale g multiplies the specimen mould, the fill height,
+    the span and the pin radii; the press acts at the lab pressure (max_force over the lab mould
+    area) on the simulated mould area, divided by stiffness_reduction k when
+    `pressure_follows_stiffness` (the same p/E*, hence the same compaction strain, with the softer
+    particles). Bond strengths are then computed at lab scale (`force_scale` = lab pressure /
+    simulated pressure multiplies the hold contact forces), so the bending stress is in lab units.
+    """
+    bprof = bending_profile(cfg, profile)
+    cfg2 = copy.deepcopy(cfg)
+    cfg2["profiles"][profile] = {**cfg2["profiles"][profile],
+                                 **{k: bprof[k] for k in ("particle_scale", "stiffness_reduction")
+                                    if k in bprof}}
+    _, out = _common(cfg2, profile, seed, levels or {})
+    bt = cfg["bending_test"]
+    g = float(bprof.get("geometry_scale", 1.0))
+    k = float(bprof.get("stiffness_reduction", 1.0))
+    lx, ly = float(bt["mould_length"]) * g, float(bt["mould_width"]) * g
+    p_lab = float(bt["max_force"]) / (float(bt["lab_mould_length"]) * float(bt["lab_mould_width"]))
+    p_sim = p_lab / k if bt.get("pressure_follows_stiffness", True) else p_lab
+    if float(bt["span"]) * g >= lx:
+        raise UserError("bending_test.span must be shorter than bending_test.mould_length")
+    bonds = bt["bonds"]
+    out["contact_model"]["mechanisms"].append({
+        "name": "compaction_bonds", "bond_factor": float(bonds["bond_factor"]),
+        "force_factor": float(bonds["force_factor"]), "shear_ratio": float(bonds["shear_ratio"]),
+        "force_scale": p_lab / p_sim})
+    out["bending"] = {
+        "mould_length": lx, "mould_width": ly,
+        "fill_height": float(bt["fill_height"]) * g,
+        "settled_solid_fraction": float(bt.get("settled_solid_fraction", 0.5)),
+        "wall_material": bt.get("wall_material", "steel"),
+        "lab_pressure_Pa": p_lab, "pressure_Pa": p_sim, "max_force": p_sim * lx * ly,
+        "ram_speed": float(bt["ram_speed"]) * float(bprof.get("ram_speed_factor", 1.0)),
+        "unload_speed": float(bt["ram_speed"]) * float(bprof.get("ram_speed_factor", 1.0)),
+        "hold_time": float(bprof["hold_time"]), "lab_hold_time": float(bt["hold_time"]),
+        "eject_time": float(bprof["eject_time"]),
+        "span": float(bt["span"]) * g, "support_radius": float(bt["support_radius"]) * g,
+        "pin_radius": float(bt["pin_radius"]) * g,
+        "loading_speed": float(bt["loading_speed"]) * float(bprof.get("loading_speed_factor", 1.0)),
+        "stop_drop_fraction": float(bt.get("stop_drop_fraction", 0.3)),
+        "max_deflection_factor": float(bt.get("max_deflection_factor", 0.6)),
+        "bond_reach": float(bonds.get("reach", 1.0)),
+    }
+    out["numerics"] = {key: bprof[key] for key in bprof if key not in BENDING_SCALING_KEYS
+                       and key not in ("hold_time", "eject_time")}
+    out["numerics"].setdefault("check_every", 20)
+    return out

@@ -39,7 +39,7 @@ def available():
 
 
 def _load_all():
-    for mod in ("hertz_mindlin", "jkr_adhesion", "rolling_constant_torque"):
+    for mod in ("hertz_mindlin", "jkr_adhesion", "rolling_constant_torque", "compaction_bonds"):
         importlib.import_module(f"{__name__}.{mod}")
 
 
@@ -131,6 +131,13 @@ class ContactModel:
         """Ids of bodies whose material is outside the default pair (clumps themselves excluded)."""
         return [b.id for b in bodies
                 if not b.isClump and self.material_names.get(b.material.id) in self._non_default_materials]
+
+    def mechanism(self, name):
+        """The active mechanism registered as `name`, or None."""
+        for m in self.mechanisms:
+            if m.name == name:
+                return m
+        return None
 
     def overrides_for(self, pair, r_eff, r_roll):
         out = {}

@@ -1,0 +1,107 @@
+"""Cohesive bonds formed by compaction (compressed substrate mat), breakable in tension and shear.
+
+Wet straw/biochar substrate pressed into a mat stays whole after ejection: compaction forms bonds
+at the contacts (entangled fibres, capillary bridges that the pressure spreads). The DEM has no
+fibres, so the mat's cohesion is modelled by a breakable bond on every contact, with a strength
+given by a documented rule:
+
+    F_n,max = bond_factor * (1.5 pi gamma R*  +  force_factor * F_hold * force_scale)   [N]
+    F_s,max = shear_ratio * F_n,max                                                      [N]
+
+  1.5 pi gamma R*  the JKR pull-off force of the pair (gamma = the pair's surface energy)
+  F_hold           the normal force the contact carried at the end of the hold (0 for a contact that
+                   formed only after the hold)
+  force_scale      lab pressure / simulated pressure: a profile that reduces the particle stiffness
+                   presses at a reduced pressure (same p/E*, the same compaction strain), so the hold
+                   force is brought back to lab scale before it sets a strength. The strengths are
+                   therefore lab-scale forces whatever the profile.
+  bond_factor, force_factor, shear_ratio   from config (`bending_test.bonds`)
+
+How it fits the contact layer: during filling, compression, hold and unloading the mat follows
+the calibrated Hertz-Mindlin + JKR + rolling model; this mechanism adds nothing there (no Ip2/Law2
+keyword, no override). YADE cannot change the law of a live interaction, so at bonding time the
+script rebuilds the scene at the same positions with JCFpm materials
+(`Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM`): every sphere pair in contact then gets a
+bond, stress-free in that state (JCFpm takes the current overlap as equilibrium), and `install()`
+writes the rule's strengths into each bond's `FnMax`/`FsMax`. A bond breaks when its tension exceeds
+F_n,max (stretch F_n,max/kn) or its shear exceeds F_s,max + F_n tan(phi); a broken bond keeps
+Coulomb friction with the pair's static friction (tan(phi) of the default pair; walls/pins use the
+particle-steel pair). JCFpm's normal spring is linear, kn = 2 E1 R1 E2 R2 / (E1 R1 + E2 R2), with
+the profile's reduced moduli, and it has no contact damping: the bonded phases use the Newton
+integrator's local damping (`bending_numerics.newton_damping`).
+"""
+import math
+
+from . import Mechanism, register
+from ..jkr import pull_off_force
+from ..pairs import pair_key
+
+PARTICLE_TYPE = 1   # JCFpm bonds only pairs of materials with equal `type`
+WALL_TYPE = 0
+
+
+@register("compaction_bonds")
+class CompactionBonds(Mechanism):
+    pair_fields = ("surface_energy", "static_friction")
+
+    def _f(self, key, default=None):
+        v = self.settings.get(key, default)
+        if v is None:
+            raise ValueError(f"compaction_bonds: setting {key!r} missing")
+        return float(v)
+
+    def strengths(self, pair, r_eff, f_hold):
+        """(F_n,max, F_s,max) in N of a bond of `pair` with effective radius r_eff (m) whose
+        contact carried f_hold (N, simulated) at the end of the hold."""
+        gamma = float(self.model.pairs[pair]["surface_energy"])
+        fn = self._f("bond_factor") * (pull_off_force(gamma, r_eff)
+                                       + self._f("force_factor") * max(f_hold, 0.0)
+                                       * self._f("force_scale", 1.0))
+        return fn, self._f("shear_ratio") * fn
+
+    # --- the bonded scene -------------------------------------------------------------------
+    def create_materials(self, materials, wall_materials):
+        """JCFpmMat per material (same E, nu, density); returns {name: id}. Strength values of the
+        materials are placeholders (1 Pa): each bond gets its own strength in install()."""
+        from yade import O, JCFpmMat
+        default = self.model.default_pair
+        particle_mat = default.split("-")[0]
+        ids = {}
+        for name in sorted(materials):
+            m = materials[name]
+            if name in wall_materials:
+                mu = float(self.model.pairs[pair_key(particle_mat, name)]["static_friction"])
+                typ, strength = WALL_TYPE, 0.0
+            else:
+                mu = float(self.model.pairs[default]["static_friction"])
+                typ, strength = PARTICLE_TYPE, 1.0
+            ids[name] = O.materials.append(JCFpmMat(
+                young=float(m["young_modulus"]), poisson=float(m["poisson_ratio"]),
+                density=float(m["density"]), frictionAngle=math.atan(mu), type=typ,
+                tensileStrength=strength, cohesion=strength, label=f"{name}_bonded"))
+        return ids
+
+    def functors(self, bond_until_iter):
+        """Ip2 (contacts that exist before iteration `bond_until_iter` become bonds) and Law2."""
+        from yade import Ip2_JCFpmMat_JCFpmMat_JCFpmPhys, Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM
+        return (Ip2_JCFpmMat_JCFpmMat_JCFpmPhys(cohesiveTresholdIteration=int(bond_until_iter)),
+                Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM(neverErase=False))
+
+    def install(self, hold_forces, material_names):
+        """Set each bond's strengths from the rule. hold_forces: {(id1, id2): F_n at end of hold}.
+        Returns the list of bonds (id1, id2, F_n,max, F_s,max)."""
+        from yade import O
+        from . import contact_radii
+        bonds = []
+        for i in O.interactions:
+            if not i.isReal or not i.phys.isCohesive:
+                continue
+            b1, b2 = O.bodies[i.id1], O.bodies[i.id2]
+            pair = pair_key(material_names[b1.material.id], material_names[b2.material.id])
+            r_eff, _ = contact_radii(i, O.bodies)
+            key = (min(i.id1, i.id2), max(i.id1, i.id2))
+            fn, fs = self.strengths(pair, r_eff, hold_forces.get(key, 0.0))
+            i.phys.FnMax = fn
+            i.phys.FsMax = fs
+            bonds.append((key[0], key[1], fn, fs))
+        return bonds
