@@ -108,12 +108,13 @@ bending_test:
   support_radius: 0.005          # m
   pin_radius: 0.005              # m, loading pin
   loading_speed: 1.6667e-4       # m/s (10 mm/min)
-  stop_drop_fraction: 0.3        # stop when the load fell to this fraction of the peak
+  stop_drop_fraction: 0.5        # stop when the load fell to this fraction of the peak
   max_deflection_factor: 0.6     # ... or when the pin travelled this x mat thickness
   bonds:                         # compaction bonds, contact mechanism `compaction_bonds`:
     bond_factor: 1.0             # F_n,max = bond_factor (1.5 pi gamma R* + force_factor F_hold)
-    force_factor: 0.02           # fraction of the end-of-hold contact force (lab scale) -> strength
+    force_factor: 0.10           # fraction of the end-of-hold contact force (lab scale) -> strength
     shear_ratio: 1.0             # F_s,max / F_n,max
+    plastic_fraction: 0.9        # share of each contact's end-of-hold overlap made permanent
     reach: 1.0                   # bond contacts (1.0) or also gaps up to (reach-1) x radii
   measured_strength_Pa: 51009.0  # paper, measured
   paper_simulated_strength_Pa: 50300.0
@@ -121,19 +122,21 @@ bending_test:
   measured_curve_csv: null       # optional CSV (displacement_m, stress_Pa) for R2
 
 # Fidelity profiles of the mat sequence (the particle_scale and stiffness_reduction of `profiles`
-# apply unless overridden here). geometry_scale multiplies mould, fill, span and pin radii; the
+# apply unless overridden here; bonded_stiffness_reduction divides the particle moduli from the
+# bonding on: the mat's deflection at failure grows with 1/E). geometry_scale multiplies mould, fill, span and pin radii; the
 # speed factors multiply ram and loading-pin speeds; times are simulated seconds. A mat is only
 # 4-6 particles thick, so quick and standard keep particle_scale 1 (no coarse graining).
 bending_profiles:
-  tiny:     {geometry_scale: 0.6, ram_speed_factor: 100, loading_speed_factor: 300,
-             hold_time: 0.05, settle_time: 0.15, unload_rest_time: 0.03, eject_time: 0.05,
+  tiny:     {geometry_scale: 0.6, bonded_stiffness_reduction: 10, ram_speed_factor: 100,
+             loading_speed_factor: 300,
+             hold_time: 0.05, settle_time: 0.15, unload_rest_time: 0.02, eject_time: 0.03,
              dt_safety: 0.3, newton_damping: 0.3, record_every: 20, check_every: 20, smoothing_window: 5}
-  quick:    {particle_scale: 1.0, geometry_scale: 0.8, ram_speed_factor: 50, loading_speed_factor: 200,
+  quick:    {particle_scale: 1.0, geometry_scale: 0.8, bonded_stiffness_reduction: 10, ram_speed_factor: 50, loading_speed_factor: 200,
              hold_time: 0.1, settle_time: 0.2, unload_rest_time: 0.05, eject_time: 0.08,
              dt_safety: 0.3, newton_damping: 0.3, record_every: 20, check_every: 20, smoothing_window: 5}
-  standard: {particle_scale: 1.0, geometry_scale: 1.0, ram_speed_factor: 20, loading_speed_factor: 100,
+  standard: {particle_scale: 1.0, geometry_scale: 1.0, bonded_stiffness_reduction: 5, ram_speed_factor: 20, loading_speed_factor: 100,
              hold_time: 0.2, settle_time: 0.3, unload_rest_time: 0.08, eject_time: 0.1,
              dt_safety: 0.3, newton_damping: 0.3, record_every: 20, check_every: 20, smoothing_window: 7}
-  paper:    {geometry_scale: 1.0, ram_speed_factor: 1, loading_speed_factor: 1,
+  paper:    {geometry_scale: 1.0, bonded_stiffness_reduction: 1, ram_speed_factor: 1, loading_speed_factor: 1,
              hold_time: 1.0, settle_time: 0.5, unload_rest_time: 0.2, eject_time: 0.2,
              dt_safety: 0.3, newton_damping: 0.3, record_every: 50, check_every: 50, smoothing_window: 9}

@@ -218,44 +218,28 @@ def run(params, outdir, log):
             hold_forces[(min(i.id1, i.id2), max(i.id1, i.id2))] = float(i.phys.normalForce.norm())
     f_end_hold = ram_force()
     z_hold_end = O.bodies[ram].state.pos[2]
-    thickness_hold = z_hold_end
+    thickness_hold = z_hold_end              # the floor is at z = 0
     log(f"hold: ram force {f_end_hold:.4g} N (peak {peak_force:.4g} N), mat {thickness_hold * 1e3:.2f} mm, "
         f"{len(hold_forces)} contacts")
 
-    # 4. unload: retract until the ram comes free, then a little further, then rest
-    state["phase"] = "unload"
-    v_un = float(bp["unload_speed"])
-    O.bodies[ram].state.vel = Vector3(0, 0, v_un)
-    free_tol = float(num.get("unload_free_force_fraction", 1e-3)) * f_max
-    phase("unload", lambda: ram_force() <= free_tol, 2 * z_hold / v_un + float(bp["hold_time"]),
-          fail_msg="the ram never came free")
-    springback = O.bodies[ram].state.pos[2] - z_hold_end
-    z_free = O.bodies[ram].state.pos[2]
-    phase("unload-clear", lambda: O.bodies[ram].state.pos[2] - z_free >= 0.5 * d_mean, d_mean / v_un)
-    O.bodies[ram].state.vel = Vector3(0, 0, 0)
-    phase("unload-rest", lambda: False, float(num["unload_rest_time"]))
-    compression_rows = list(rec.rows)
-    max_comp_force = max(r[2] for r in compression_rows)
-    lo_m, hi_m = extents(all_spheres)
-    dims_mould = [hi_m[k] - lo_m[k] for k in range(3)]
-    log(f"unloaded: springback {springback * 1e3:.3f} mm, mat {dims_mould[0] * 1e3:.1f} x "
-        f"{dims_mould[1] * 1e3:.1f} x {dims_mould[2] * 1e3:.2f} mm")
-
-    # 5. bond: rebuild the scene at the same positions with the bonded law
+    # 4. bond at the end of the hold: YADE cannot change the law of live contacts, so the scene is
+    # rebuilt at the same positions (ids kept) with the bonded law, the mould and ram in place.
+    # The mould floor is lifted onto the support pins of the bending rig, which wait below it.
     snapshot = []
     for n, sids in enumerate(pids):
         sph = [(tuple(O.bodies[i].state.pos), O.bodies[i].shape.radius) for i in sids]
         snapshot.append((particles[n].material, sph, particles[n].is_clump))
     t_compaction = O.time
+    comp_rows = rec.rows
     O.reset()
-    bids = bonds_mech.create_materials(params["materials"], params.get("wall_materials", ["steel"]))
+    bids = bonds_mech.create_materials(params.get("bonded_materials", params["materials"]),
+                                       params.get("wall_materials", ["steel"]))
     bnames = {v: k for k, v in bids.items()}
     sr, pr = float(bp["support_radius"]), float(bp["pin_radius"])
     span = float(bp["span"])
-    h0 = dims_mould[2]
-    z_support = sr + float(bp.get("floor_clearance_factor", 1.0)) * h0      # support pin axis
+    z_support = sr + float(bp.get("floor_clearance_factor", 1.0)) * thickness_hold  # support pin axis
     gap = float(bp.get("pin_gap_factor", 0.05)) * d_mean
-    shift = z_support + sr + gap - lo_m[2]
+    shift = z_support + sr + gap                   # the mould floor, just above the supports
     import numpy as np
     new_particles = [Particle(m, np.array([[p[0], p[1], p[2] + shift, r] for p, r in sph]), is_clump=c)
                      for m, sph, c in snapshot]
@@ -263,7 +247,11 @@ def run(params, outdir, log):
     if new_pids != pids:
         raise RuntimeError("bonded scene: body ids differ from the compaction scene")
     bsteel = bids[bp.get("wall_material", "steel")]
-    floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=bsteel))
+    catch_floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=bsteel))
+    floor = O.bodies.append(utils.wall((0, 0, shift), axis=2, material=bsteel))
+    sides = [O.bodies.append(utils.wall((s_ * lx / 2, 0, 0), axis=0, material=bsteel)) for s_ in (-1, 1)] + \
+            [O.bodies.append(utils.wall((0, s_ * ly / 2, 0), axis=1, material=bsteel)) for s_ in (-1, 1)]
+    ram = O.bodies.append(utils.wall((0, 0, z_hold_end + shift), axis=2, material=bsteel))
     pin_len = ly + 4 * d_mean
     along_y = Quaternion((1, 0, 0), math.pi / 2)
     segs = int(bp.get("pin_segments", 24))
@@ -273,9 +261,6 @@ def run(params, outdir, log):
                                                        segmentsNumber=segs, wallMask=4, material=bsteel)))
 
     supports = pin(-span / 2, z_support, sr) + pin(span / 2, z_support, sr)
-    z_top = max(p[2] + r for _, sph, _ in snapshot for p, r in sph) + shift
-    z_pin0 = z_top + pr + gap
-    loader = pin(0.0, z_pin0, pr)
     ip2, law = bonds_mech.functors(bond_until_iter=1)
     from yade import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Facet_Aabb, Bo1_Wall_Aabb,
                       InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom,
@@ -283,11 +268,11 @@ def run(params, outdir, log):
     reach = float(bp.get("bond_reach", 1.0))
     bo1s = Bo1_Sphere_Aabb(aabbEnlargeFactor=reach) if reach > 1 else Bo1_Sphere_Aabb()
     ig2ss = Ig2_Sphere_Sphere_ScGeom(interactionDetectionFactor=reach) if reach > 1 else Ig2_Sphere_Sphere_ScGeom()
-    wd2 = Watchdog(g, domain_radius=float(num.get("domain_radius_factor", 3)) * half_diag,
-                   domain_top=3 * z_pin0, blowup_factor=float(num.get("blowup_factor", 2.0)),
-                   check_every=check_every)
-    wd = wd2
+    wd = Watchdog(g, domain_radius=float(num.get("domain_radius_factor", 3)) * half_diag,
+                  domain_top=3 * (shift + column_top), blowup_factor=float(num.get("blowup_factor", 2.0)),
+                  check_every=check_every)
     rec = Recorder(num.get("record_every", 20))
+    rec.rows = comp_rows
     O.engines = [
         ForceResetter(),
         InsertionSortCollider([bo1s, Bo1_Facet_Aabb(), Bo1_Wall_Aabb()]),
@@ -296,7 +281,7 @@ def run(params, outdir, log):
         NewtonIntegrator(gravity=(0, 0, -g), damping=float(num["newton_damping"]), label="newton"),
         wd.engine(), rec.engine(),
     ]
-    O.dt = dt
+    dt_bonded = set_time_step(num["dt_safety"])   # the bonded moduli may differ (bonded_materials)
     O.step()                                   # bonds form on every contact present now
     if reach > 1:
         bo1s.aabbEnlargeFactor = -1
@@ -308,8 +293,38 @@ def run(params, outdir, log):
     log(f"bonded: {len(bonds)} bonds, F_n,max median {fn_list[len(fn_list) // 2]:.4g} N "
         f"(min {fn_list[0]:.4g}, max {fn_list[-1]:.4g})")
     cl0 = clusters(pids, bond_keys)
+    def ram_force():
+        return float(O.forces.f(ram)[2])
 
-    # 6. eject: the mould is gone; the mat rests on the supports
+    state["phase"] = "bonded-hold"
+    rec.probe = lambda: (t_compaction + O.time, z_ram0 + shift - O.bodies[ram].state.pos[2], ram_force(),
+                         state["phase"])
+    phase("bonded-hold", lambda: False, float(num["unload_rest_time"]))
+
+    # 5. unload: retract until the ram comes free, then a little further, then rest
+    state["phase"] = "unload"
+    v_un = float(bp["unload_speed"])
+    z_before = O.bodies[ram].state.pos[2]
+    O.bodies[ram].state.vel = Vector3(0, 0, v_un)
+    free_tol = float(num.get("unload_free_force_fraction", 1e-3)) * f_max
+    phase("unload", lambda: ram_force() <= free_tol, 2 * thickness_hold / v_un + float(bp["hold_time"]),
+          fail_msg="the ram never came free")
+    springback = O.bodies[ram].state.pos[2] - z_before
+    z_free = O.bodies[ram].state.pos[2]
+    phase("unload-clear", lambda: O.bodies[ram].state.pos[2] - z_free >= 0.5 * d_mean, d_mean / v_un)
+    O.bodies[ram].state.vel = Vector3(0, 0, 0)
+    phase("unload-rest", lambda: False, float(num["unload_rest_time"]))
+    rec.probe = None
+    compression_rows = list(comp_rows)
+    max_comp_force = max(r[2] for r in compression_rows)
+    lo_m, hi_m = extents(all_spheres)
+    dims_mould = [hi_m[k] - lo_m[k] for k in range(3)]
+    log(f"unloaded: springback {springback * 1e3:.3f} mm, mat {dims_mould[0] * 1e3:.1f} x "
+        f"{dims_mould[1] * 1e3:.1f} x {dims_mould[2] * 1e3:.2f} mm")
+
+    # 6. eject: mould walls, floor and ram are removed; the mat settles onto the support pins
+    for wid in sides + [floor, ram]:
+        O.bodies.erase(wid)
     phase("eject", lambda: False, float(bp["eject_time"]))
     lo_e, hi_e = extents(all_spheres)
     dims_eject = [hi_e[k] - lo_e[k] for k in range(3)]
@@ -317,6 +332,8 @@ def run(params, outdir, log):
     dim_change = [abs(dims_eject[k] - dims_mould[k]) / dims_mould[k] for k in range(3)]
     log(f"ejected: {cl1[0]}/{n_particles} particles in the largest bonded cluster "
         f"({len(cl1)} clusters), dimension change {max(dim_change) * 100:.2f} %")
+    z_pin0 = hi_e[2] + pr + gap
+    loader = pin(0.0, z_pin0, pr)
 
     # 7. three-point bending
     b_w, h = dims_eject[1], dims_eject[2]
@@ -334,6 +351,7 @@ def run(params, outdir, log):
     def pin_disp():
         return (contact_z - (O.bodies[loader[0]].state.pos[2] - z_pin_start + z_pin0))
 
+    rec.rows = []
     rec.probe = lambda: (pin_disp(), pin_force(), support_force())
     for i in loader:
         O.bodies[i].state.vel = Vector3(0, 0, -v_pin)
@@ -352,8 +370,11 @@ def run(params, outdir, log):
     t_bend = phase("bend", lambda: broken() or pin_disp() >= max_defl,
                    (max_defl + gap + pr) / v_pin * 1.2 + 0.01)
     rows = [r for r in rec.rows if r[0] > 0]
-    if len(rows) < 3:
+    touch = next((k for k, r in enumerate(rows) if r[1] > 0), None)
+    if touch is None or len(rows) - touch < 3:
         raise SimulationFailed("bend: the loading pin never reached the mat")
+    d0 = rows[touch - 1][0] if touch > 0 else 0.0   # displacement counted from the first touch
+    rows = [(r[0] - d0, r[1], r[2]) for r in rows[max(touch - 1, 0):]]
     to_stress = 3 * span / (2 * b_w * h * h)
     f_s = moving_mean([r[1] for r in rows], win)
     curve = [(r[0], fs * to_stress, fs, r[1] * to_stress, r[2]) for r, fs in zip(rows, f_s)]
@@ -387,7 +408,7 @@ def run(params, outdir, log):
     write_json_atomic(os.path.join(outdir, "result.json"), {
         "test": "bending", "seed": int(params["seed"]),
         "n_particles": n_particles, "n_spheres": len(all_spheres), "counts": counts,
-        "dt_s": dt, "steps_total": O.iter, "simulated_time_compaction_s": t_compaction,
+        "dt_s": dt, "dt_bonded_s": dt_bonded, "steps_total": O.iter, "simulated_time_compaction_s": t_compaction,
         "simulated_time_bonded_s": O.time,
         "compression_time_s": t_comp, "max_compression_force_N": max_comp_force,
         "target_compression_force_N": f_max, "ram_force_end_of_hold_N": f_end_hold,

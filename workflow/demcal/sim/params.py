@@ -128,7 +128,8 @@ def repose_params(cfg: dict, profile: str, seed: int, levels: dict | None = None
     return out
 
 
-BENDING_SCALING_KEYS = ("particle_scale", "stiffness_reduction", "geometry_scale",
+BENDING_SCALING_KEYS = ("particle_scale", "stiffness_reduction", "bonded_stiffness_reduction",
+                        "geometry_scale",
                         "ram_speed_factor", "loading_speed_factor")
 
 
@@ -171,10 +172,18 @@ def bending_params(cfg: dict, profile: str, seed: int, levels: dict | None = Non
     if float(bt["span"]) * g >= lx:
         raise UserError("bending_test.span must be shorter than bending_test.mould_length")
     bonds = bt["bonds"]
+    # the bonded phases (bond, unload, eject, bend) may use stiffer particles than the
+    # compaction: the deflection at failure grows with 1/E, so a very soft mat bends far
+    kb = float(bprof.get("bonded_stiffness_reduction", k))
+    out["bonded_materials"] = copy.deepcopy(out["materials"])
+    for name, m in out["bonded_materials"].items():
+        if name not in out["wall_materials"]:
+            m["young_modulus"] *= k / kb
     out["contact_model"]["mechanisms"].append({
         "name": "compaction_bonds", "bond_factor": float(bonds["bond_factor"]),
         "force_factor": float(bonds["force_factor"]), "shear_ratio": float(bonds["shear_ratio"]),
-        "force_scale": p_lab / p_sim})
+        "plastic_fraction": float(bonds.get("plastic_fraction", 1.0)),
+        "elastic_overlap_scale": kb / k, "force_scale": p_lab / p_sim})
     out["bending"] = {
         "mould_length": lx, "mould_width": ly,
         "fill_height": float(bt["fill_height"]) * g,

@@ -88,13 +88,30 @@ class CompactionBonds(Mechanism):
                 Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM(neverErase=False))
 
     def install(self, hold_forces, material_names):
-        """Set each bond's strengths from the rule. hold_forces: {(id1, id2): F_n at end of hold}.
-        Returns the list of bonds (id1, id2, F_n,max, F_s,max)."""
+        """Set each bond's strengths from the rule and its rest overlap. hold_forces:
+        {(id1, id2): F_n at end of hold}. Returns the list of bonds (id1, id2, F_n,max, F_s,max).
+
+        Rest overlap: JCFpm makes a new contact stress-free (rest overlap = current overlap). A bond
+        keeps `plastic_fraction` of its overlap at the end of the hold as permanent (the plastic
+        part of the compaction) and pushes back on the rest: 1 = fully plastic compaction, no
+        springback; 0 = fully elastic, the bond's rest state is bare touching. Contacts with the mould
+        walls are not bonds but follow the same rule (the mat is pressed into shape against them
+        too): a linear JCFpm spring at its whole Hertz overlap would store several times the
+        Hertz energy and burst the packing when the scene is rebuilt. When the bonded scene uses
+        stiffer particles than the compaction (bonded_stiffness_reduction < stiffness_reduction),
+        the elastic remainder is scaled by E_compaction / E_bonded (`elastic_overlap_scale`), so
+        each contact carries the same elastic force as with the compaction stiffness."""
         from yade import O
         from . import contact_radii
+        beta = self._f("plastic_fraction", 1.0)
+        # elastic remainder of the overlap, in the bonded scene's stiffness (same force)
+        elastic = (1.0 - beta) * self._f("elastic_overlap_scale", 1.0)
         bonds = []
         for i in O.interactions:
-            if not i.isReal or not i.phys.isCohesive:
+            if not i.isReal:
+                continue
+            i.phys.initD = (1.0 - elastic) * max(float(i.geom.penetrationDepth), 0.0)
+            if not i.phys.isCohesive:
                 continue
             b1, b2 = O.bodies[i.id1], O.bodies[i.id2]
             pair = pair_key(material_names[b1.material.id], material_names[b2.material.id])
