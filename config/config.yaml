@@ -108,11 +108,12 @@ bending_test:
   support_radius: 0.005          # m
   pin_radius: 0.005              # m, loading pin
   loading_speed: 1.6667e-4       # m/s (10 mm/min)
-  stop_drop_fraction: 0.5        # stop when the load fell to this fraction of the peak
+  stop_drop_fraction: 0.6        # failure: the load stays below this fraction of the peak ...
+  post_peak_travel_factor: 0.1   # ... over this x mat thickness of further pin travel
   max_deflection_factor: 0.6     # ... or when the pin travelled this x mat thickness
   bonds:                         # compaction bonds, contact mechanism `compaction_bonds`:
     bond_factor: 1.0             # F_n,max = bond_factor (1.5 pi gamma R* + force_factor F_hold)
-    force_factor: 0.10           # fraction of the end-of-hold contact force (lab scale) -> strength
+    force_factor: 0.067          # share of the end-of-hold contact force (lab scale); set so tiny seed 1 gives ~51 kPa
     shear_ratio: 1.0             # F_s,max / F_n,max
     plastic_fraction: 0.9        # share of each contact's end-of-hold overlap made permanent
     reach: 1.0                   # bond contacts (1.0) or also gaps up to (reach-1) x radii

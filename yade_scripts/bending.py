@@ -17,9 +17,10 @@ venv (`demcal.sim.params.bending_params`); nothing physical is set here. Phases:
               `compaction_bonds`); the scene is rebuilt at the same positions with the bonded law
   6. eject    the mould walls are gone: the mat rests on the two support pins for `eject_time`;
               dimensions and bonded connectivity before/after are recorded
-  7. bend     the loading pin descends at `loading_speed` at mid-span until the load has dropped to
-              `stop_drop_fraction` of the peak (or `max_deflection_factor` x thickness); the stress
-              is sigma = 3 F L / (2 b h^2) with L the span, b and h the mat width and thickness
+  7. bend     the loading pin descends at `loading_speed` at mid-span until the load has stayed
+              below `stop_drop_fraction` of the peak over `post_peak_travel_factor` x thickness of
+              travel (or the pin travelled `max_deflection_factor` x thickness); the stress is
+              sigma = 3 F L / (2 b h^2), L the span, b and h the mat width and thickness
 Writes compression.csv (time_s, displacement_m, force_N, phase), bending.csv (displacement_m,
 stress_Pa, force_N, stress_raw_Pa), particles.csv, bonds.csv (intact/broken), result.json, log.txt.
 A run that diverges or leaves the domain exits 3 and writes no result.json.
@@ -359,13 +360,21 @@ def run(params, outdir, log):
     drop = float(bp["stop_drop_fraction"])
     max_defl = float(bp["max_deflection_factor"]) * h
 
+    post_travel = float(bp.get("post_peak_travel_factor", 0.1)) * h
+
     def broken():
+        """Failure: the smoothed load has stayed below stop_drop_fraction x peak over the last
+        post_peak_travel of pin travel (a contact bump or ringing recovers within that)."""
         rows = [r for r in rec.rows if r[0] > 0]
         if len(rows) < win + 2:
             return False
+        d = [r[0] for r in rows]
         f = moving_mean([r[1] for r in rows], win)
         k = max(range(len(f)), key=f.__getitem__)
-        return f[k] > 0 and k < len(f) - 1 and f[-1] <= drop * f[k]
+        if f[k] <= 0 or d[-1] - d[k] < post_travel:
+            return False
+        recent = [fv for dv, fv in zip(d, f) if dv >= d[-1] - post_travel]
+        return max(recent) <= drop * f[k]
 
     t_bend = phase("bend", lambda: broken() or pin_disp() >= max_defl,
                    (max_defl + gap + pr) / v_pin * 1.2 + 0.01)

@@ -199,6 +199,7 @@ def bending_params(cfg: dict, profile: str, seed: int, levels: dict | None = Non
         "loading_speed": float(bt["loading_speed"]) * float(bprof.get("loading_speed_factor", 1.0)),
         "stop_drop_fraction": float(bt.get("stop_drop_fraction", 0.3)),
         "max_deflection_factor": float(bt.get("max_deflection_factor", 0.6)),
+        "post_peak_travel_factor": float(bt.get("post_peak_travel_factor", 0.1)),
         "bond_reach": float(bonds.get("reach", 1.0)),
     }
     out["numerics"] = {key: bprof[key] for key in bprof if key not in BENDING_SCALING_KEYS
