@@ -206,6 +206,7 @@ def run(params, outdir, log):
     t_comp = phase("compress", lambda: ram_force() >= f_max, 1.2 * z_ram0 / v_ram,
                    fail_msg=f"ram never reached {f_max:.4g} N")
     O.bodies[ram].state.vel = Vector3(0, 0, 0)
+    rec.record()                               # the stopping state itself, not the last sample
     peak_force = ram_force()
     z_hold = O.bodies[ram].state.pos[2]
 
@@ -231,6 +232,7 @@ def run(params, outdir, log):
         sph = [(tuple(O.bodies[i].state.pos), O.bodies[i].shape.radius) for i in sids]
         snapshot.append((particles[n].material, sph, particles[n].is_clump))
     t_compaction = O.time
+    steps_compaction = O.iter
     comp_rows = rec.rows
     O.reset()
     bids = bonds_mech.create_materials(params.get("bonded_materials", params["materials"]),
@@ -417,7 +419,8 @@ def run(params, outdir, log):
     write_json_atomic(os.path.join(outdir, "result.json"), {
         "test": "bending", "seed": int(params["seed"]),
         "n_particles": n_particles, "n_spheres": len(all_spheres), "counts": counts,
-        "dt_s": dt, "dt_bonded_s": dt_bonded, "steps_total": O.iter, "simulated_time_compaction_s": t_compaction,
+        "dt_s": dt, "dt_bonded_s": dt_bonded, "steps_total": steps_compaction + O.iter,
+        "steps_compaction": steps_compaction, "simulated_time_compaction_s": t_compaction,
         "simulated_time_bonded_s": O.time,
         "compression_time_s": t_comp, "max_compression_force_N": max_comp_force,
         "target_compression_force_N": f_max, "ram_force_end_of_hold_N": f_end_hold,
