@@ -17,18 +17,20 @@ given by a documented rule:
                    therefore lab-scale forces whatever the profile.
   bond_factor, force_factor, shear_ratio   from config (`bending_test.bonds`)
 
-How it fits the contact layer: during filling, compression, hold and unloading the mat follows
-the calibrated Hertz-Mindlin + JKR + rolling model; this mechanism adds nothing there (no Ip2/Law2
-keyword, no override). YADE cannot change the law of a live interaction, so at bonding time the
-script rebuilds the scene at the same positions with JCFpm materials
-(`Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM`): every sphere pair in contact then gets a
-bond, stress-free in that state (JCFpm takes the current overlap as equilibrium), and `install()`
-writes the rule's strengths into each bond's `FnMax`/`FsMax`. A bond breaks when its tension exceeds
-F_n,max (stretch F_n,max/kn) or its shear exceeds F_s,max + F_n tan(phi); a broken bond keeps
-Coulomb friction with the pair's static friction (tan(phi) of the default pair; walls/pins use the
-particle-steel pair). JCFpm's normal spring is linear, kn = 2 E1 R1 E2 R2 / (E1 R1 + E2 R2), with
-the profile's reduced moduli, and it has no contact damping: the bonded phases use the Newton
-integrator's local damping (`bending_numerics.newton_damping`).
+How it fits the contact layer: during filling, compression and hold the mat follows the
+calibrated Hertz-Mindlin + JKR + rolling model; this mechanism adds nothing there (no Ip2/Law2
+keyword, no override). YADE cannot change the law of a live interaction, so at the end of the hold
+the script rebuilds the scene at the same positions (same body ids) with JCFpm materials
+(`Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM`): every sphere pair in contact gets a bond,
+and `install()` writes the rule's strengths into each bond's `FnMax`/`FsMax` and sets its rest
+overlap: `plastic_fraction` of the end-of-hold overlap is permanent (compaction), the remainder is
+elastic and springs back on unloading (see install()). Unloading, ejection and bending run with
+the bonded law. A bond breaks when its stretch beyond the rest overlap exceeds F_n,max/kn or its
+shear force exceeds F_s,max + F_n tan(phi); a broken bond keeps Coulomb friction with the pair's
+static friction (tan(phi) of the default pair; walls/pins use the particle-steel pair). JCFpm's
+normal spring is linear, kn = 2 E1 R1 E2 R2 / (E1 R1 + E2 R2), with the bonded scene's moduli; it
+carries no bending moment and has no contact damping: the bonded phases use the Newton
+integrator's local damping (`newton_damping` of the bending profile).
 """
 import math
 
