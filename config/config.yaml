@@ -119,7 +119,7 @@ bending_test:
     reach: 1.0                   # bond contacts (1.0) or also gaps up to (reach-1) x radii
   measured_strength_Pa: 51009.0  # paper, measured
   paper_simulated_strength_Pa: 50300.0
-  paper_r2: 0.976
+  paper_r2: 0.97609             # paper: R2 between measured and simulated curves
   measured_curve_csv: null       # optional CSV (displacement_m, stress_Pa) for R2
 
 # Fidelity profiles of the mat sequence (the particle_scale and stiffness_reduction of `profiles`

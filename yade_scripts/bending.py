@@ -8,7 +8,8 @@ venv (`demcal.sim.params.bending_params`); nothing physical is set here. Phases:
               (floor, four side walls, all steel), settled by gravity for `settle_time`
   2. compress the ram (a steel plane) descends at `ram_speed` until its force reaches `max_force`
               (the lab pressure on the simulated mould area, see params.py)
-  3. hold     the ram stands still for `hold_time` (simulated). The lab holds 60 s; the contact model
+  3. hold     the ram stands still for `hold_time` (simulated), as the lab machine holds "at preset
+              displacement of the ram". The lab holds 60 s; the contact model
               has no creep or viscous relaxation, so a held packing only comes to rest: the short
               simulated hold stands for the whole lab hold (the force it loses is in compression.csv)
   4. unload   the ram retracts at `unload_speed`; springback = ram travel from the end of the hold to
