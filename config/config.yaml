@@ -107,6 +107,9 @@ bending_test:
   span: 0.080                    # m, between the support pin axes
   support_radius: 0.005          # m
   pin_radius: 0.005              # m, loading pin
+  pin_segments: 24               # facets around each pin
+  pin_gap_factor: 0.05           # gap mould floor-supports and pin-mat at start, x mean diameter
+  floor_clearance_factor: 1.0    # catch floor below the supports, x mat thickness under load
   loading_speed: 1.6667e-4       # m/s (10 mm/min)
   stop_drop_fraction: 0.6        # failure: the load stays below this fraction of the peak ...
   post_peak_travel_factor: 0.1   # ... over this x mat thickness of further pin travel

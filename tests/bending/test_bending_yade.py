@@ -49,8 +49,13 @@ def runs(tmp_path_factory):
     bad_cfg = root / "diverging.yaml"
     bad_cfg.write_text(yaml.safe_dump(bad))
 
+    # a synthetic "measured" curve (linear rise to the paper's 51,009 Pa at 3 mm, then a drop)
+    measured = root / "measured.csv"
+    measured.write_text("displacement_m,stress_Pa\n0.0,0.0\n0.003,51009.0\n0.004,20000.0\n")
+
     def base():
-        rc = main(["bending", "--profile", PROFILE, "--seed", str(SEED), "--out", str(root / "base")])
+        rc = main(["bending", "--profile", PROFILE, "--seed", str(SEED), "--measured-curve", str(measured),
+                   "--out", str(root / "base")])
         return rc, json.loads((root / "base" / "result.json").read_text()) if rc == 0 else None
 
     def again():
@@ -120,7 +125,17 @@ def test_mat_breaks_in_bending_with_a_clear_peak(runs):
     assert peak == pytest.approx(3 * sim["peak_force_N"] * g["span_m"]
                                  / (2 * g["width_m"] * g["thickness_m"] ** 2), rel=1e-9)
     assert (runs["root"] / "base" / "mat.png").stat().st_size > 1000
-    assert "peak" in res["comparison"]
+    assert res["comparison"]["peak"]["peak_error"] == pytest.approx(
+        (res["bending_strength_Pa"] - 51009.0) / 51009.0)
+
+
+def test_cli_compares_with_a_measured_curve(runs):
+    from demcal.bending_compare import compare_files
+    _, res = runs["base"]
+    cur = res["comparison"]["curve"]
+    again = compare_files(runs["root"] / "base" / "bending.csv", runs["root"] / "measured.csv").to_dict()
+    assert cur == pytest.approx(again)
+    assert cur["r2"] <= 1.0 and cur["grid_min_m"] >= 0.0 and cur["grid_max_m"] <= 0.004 + 1e-12
 
 
 def test_stronger_bonds_give_a_higher_peak(runs):

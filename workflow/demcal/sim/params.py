@@ -201,8 +201,15 @@ def bending_params(cfg: dict, profile: str, seed: int, levels: dict | None = Non
         "max_deflection_factor": float(bt.get("max_deflection_factor", 0.6)),
         "post_peak_travel_factor": float(bt.get("post_peak_travel_factor", 0.1)),
         "bond_reach": float(bonds.get("reach", 1.0)),
+        "pin_segments": int(bt.get("pin_segments", 24)),
+        "pin_gap_factor": float(bt.get("pin_gap_factor", 0.05)),
+        "floor_clearance_factor": float(bt.get("floor_clearance_factor", 1.0)),
     }
     out["numerics"] = {key: bprof[key] for key in bprof if key not in BENDING_SCALING_KEYS
                        and key not in ("hold_time", "eject_time")}
-    out["numerics"].setdefault("check_every", 20)
+    for key, default in (("check_every", 20), ("record_every", 20), ("smoothing_window", 5),
+                         ("generation_solid_fraction", 0.3), ("clump_discretization", 12),
+                         ("domain_radius_factor", 3.0), ("blowup_factor", 2.0),
+                         ("unload_free_force_fraction", 1e-3)):
+        out["numerics"].setdefault(key, default)
     return out
