@@ -39,9 +39,8 @@ from demcal_yade.scene import prepare, set_time_step  # noqa: E402
 from demcal_yade.engines import standard_engines  # noqa: E402
 from demcal_yade.loop import run_until  # noqa: E402
 from demcal_yade.packing import Species, Particle, species_counts, fill_box_to_volume  # noqa: E402
-from demcal_yade.bodies import add_particles, dynamic_bodies  # noqa: E402
+from demcal_yade.bodies import add_particles  # noqa: E402
 from demcal_yade.watchdog import Watchdog  # noqa: E402
-from demcal_yade.pairs import pair_key  # noqa: E402
 
 
 class Recorder:
@@ -61,11 +60,6 @@ class Recorder:
     def record(self):
         if self.probe is not None:
             self.rows.append(self.probe())
-
-
-def sphere_bodies():
-    from yade import O, Sphere
-    return [b for b in O.bodies if b is not None and isinstance(b.shape, Sphere)]
 
 
 def extents(ids):
@@ -137,7 +131,6 @@ def run(params, outdir, log):
     bp, num = params["bending"], params["numerics"]
     g = float(params.get("gravity", 9.81))
     ids, model = prepare(params)
-    names = {v: k for k, v in ids.items()}
     bonds_mech = model.mechanism("compaction_bonds")
     if bonds_mech is None:
         raise ValueError("contact_model.mechanisms must list 'compaction_bonds' for the mat")
@@ -209,7 +202,6 @@ def run(params, outdir, log):
     O.bodies[ram].state.vel = Vector3(0, 0, 0)
     rec.record()                               # the stopping state itself, not the last sample
     peak_force = ram_force()
-    z_hold = O.bodies[ram].state.pos[2]
 
     # 3. hold (ram position held)
     state["phase"] = "hold"
@@ -251,7 +243,7 @@ def run(params, outdir, log):
     if new_pids != pids:
         raise RuntimeError("bonded scene: body ids differ from the compaction scene")
     bsteel = bids[bp.get("wall_material", "steel")]
-    catch_floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=bsteel))
+    O.bodies.append(utils.wall((0, 0, 0), axis=2, material=bsteel))   # catches broken pieces
     floor = O.bodies.append(utils.wall((0, 0, shift), axis=2, material=bsteel))
     sides = [O.bodies.append(utils.wall((s_ * lx / 2, 0, 0), axis=0, material=bsteel)) for s_ in (-1, 1)] + \
             [O.bodies.append(utils.wall((0, s_ * ly / 2, 0), axis=1, material=bsteel)) for s_ in (-1, 1)]
