@@ -116,7 +116,7 @@ bending_test:
   max_deflection_factor: 0.6     # ... or when the pin travelled this x mat thickness
   bonds:                         # compaction bonds, contact mechanism `compaction_bonds`:
     bond_factor: 1.0             # F_n,max = bond_factor (1.5 pi gamma R* + force_factor F_hold)
-    force_factor: 0.067          # share of the end-of-hold contact force (lab scale); set so tiny seed 1 gives ~51 kPa
+    force_factor: 0.033          # share of the end-of-hold contact force (lab scale); set so tiny seed 1 gives ~51 kPa
     shear_ratio: 1.0             # F_s,max / F_n,max
     plastic_fraction: 0.9        # share of each contact's end-of-hold overlap made permanent
     reach: 1.0                   # bond contacts (1.0) or also gaps up to (reach-1) x radii

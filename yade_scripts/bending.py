@@ -21,7 +21,8 @@ venv (`demcal.sim.params.bending_params`); nothing physical is set here. Phases:
   7. bend     the loading pin descends at `loading_speed` at mid-span until the load has stayed
               below `stop_drop_fraction` of the peak over `post_peak_travel_factor` x thickness of
               travel (or the pin travelled `max_deflection_factor` x thickness); the stress is
-              sigma = 3 F L / (2 b h^2), L the span, b and h the mat width and thickness
+              sigma = 3 F L / (2 b h^2), L the span, b the mould width, h the mat thickness at
+              release (floor-to-ram gap when the ram came free)
 Writes compression.csv (time_s, displacement_m, force_N, phase), bending.csv (displacement_m,
 stress_Pa, force_N, stress_raw_Pa), particles.csv, bonds.csv (intact/broken), result.json, log.txt.
 A run that diverges or leaves the domain exits 3 and writes no result.json.
@@ -332,7 +333,11 @@ def run(params, outdir, log):
     loader = pin(0.0, z_pin0, pr)
 
     # 7. three-point bending
-    b_w, h = dims_eject[1], dims_eject[2]
+    # nominal specimen section, as a lab takes it from the mould: width = mould width, thickness =
+    # floor-to-ram gap when the ram came free (under load + springback). The particle extents are
+    # larger by the particles' overlaps with the walls (up to ~0.7 r at 2 MPa/E): they are
+    # reported, not used.
+    b_w, h = ly, z_free - shift
     z_top_e = hi_e[2]
     v_pin = float(bp["loading_speed"])
     z_pin_start = O.bodies[loader[0]].state.pos[2]
@@ -407,7 +412,8 @@ def run(params, outdir, log):
                      int((a, b_) in alive), fn, fs))
     write_csv_atomic(os.path.join(outdir, "bonds.csv"),
                      ("id1", "id2", "x1", "y1", "z1", "x2", "y2", "z2", "intact", "fn_max_N", "fs_max_N"), brow)
-    geometry = {"span_m": span, "width_m": b_w, "thickness_m": h, "support_axis_z_m": z_support,
+    geometry = {"span_m": span, "width_m": b_w, "thickness_m": h, "extent_width_m": dims_eject[1],
+                "extent_thickness_m": dims_eject[2], "support_axis_z_m": z_support,
                 "pin_contact_z_m": contact_z}
     write_json_atomic(os.path.join(outdir, "result.json"), {
         "test": "bending", "seed": int(params["seed"]),
