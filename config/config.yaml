@@ -7,10 +7,10 @@ study:
   response: repose_angle_deg
 
 materials:            # per material: density kg/m3, Young's modulus Pa (or shear modulus), Poisson
-  RRS: {role: particle, density: 1130.0, young_modulus: 30.0e6, poisson_ratio: 0.3}
-  RHB: {role: particle, density: 500.0, young_modulus: 140.0e6, poisson_ratio: 0.4}
+  RRS: {role: particle, density: 1130.0, young_modulus: 30.0e+6, poisson_ratio: 0.3}
+  RHB: {role: particle, density: 500.0, young_modulus: 140.0e+6, poisson_ratio: 0.4}
   # the paper prints "7.9e9 MPa"; 7.9e10 Pa (79 GPa) is steel's shear modulus: E = 2G(1+v)
-  steel: {role: wall, density: 7850.0, shear_modulus: 7.9e10, poisson_ratio: 0.3}
+  steel: {role: wall, density: 7850.0, shear_modulus: 7.9e+10, poisson_ratio: 0.3}
 
 # DEM particle sizes. The paper prints none (only that RRS was sieved to 2 mm). The surface
 # energies of Table 1 hold at the DEM particle size they were calibrated with, because the
@@ -82,3 +82,48 @@ profiles:
              dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_kinetic_ratio: 1.0e-3}
   paper:    {particle_scale: 1.0, geometry_scale: 1.0, stiffness_reduction: 1, lift_speed_factor: 1,
              dt_safety: 0.3, settle_max_time: 3.0, rest_max_time: 10.0, rest_kinetic_ratio: 1.0e-4}
+
+# ---------------------------------------------------------------- the study's stages (issue 4)
+# Plackett-Burman screen on Table 1 ranges; every other factor stays at its contact.pairs baseline.
+screening:
+  runs: 12                        # PB-12, as the paper (10 factors + 1 dummy column)
+  factors: [X1, X2, X3, X4, X5, X6, X7, X8, X9, X10]
+  p_threshold: 0.05               # used when response_surface.from_screening is true
+  seed_base: 1000                 # run i uses seed seed_base + i
+
+# Box-Behnken on the factors the paper kept (X8 was also significant but dropped as imperceptible
+# in the real test); factors outside the BBD stay at their baseline (the Table 1 centre).
+response_surface:
+  from_screening: false           # true: the factors with p < screening.p_threshold (checkpoint)
+  factors: [X4, X6, X9, X10]
+  center_points: 5                # 24 edge + 5 centre = 29 runs (paper, Table 5)
+  ranges:                         # Table 4 replaces the screening range of these factors
+    X4:  {low: 0.1,  high: 0.3}
+    X6:  {low: 0.02, high: 0.06}
+    X9:  {low: 0.5,  high: 1.5}
+    X10: {low: 1.0,  high: 3.0}
+  reduction: drop                 # the paper's Eq. 3; 'backward' = backward elimination at alpha_out
+  drop: [X4, X4X6, X4X9, X4X10, "X4^2", "X6^2"]
+  alpha_out: 0.1
+  seed_base: 2000
+
+optimisation:
+  target_deg: 37.36               # measured angle of repose, mean of 5 repeats
+  measured_repeats: 5
+  choose: nearest_center          # several optima hit one target: verify the one nearest the centre
+  starts: 64
+  seed: 0
+
+verification:
+  seeds: [3001, 3002, 3003, 3004, 3005]
+
+reanalysis:                       # `snakemake reanalysis`: the paper's own tables, no simulation
+  pb_runs: tests/data/paper/table2_pb_runs.csv
+  pb_factors: tests/data/paper/table1_pb_factors.csv
+  bbd_runs: tests/data/paper/table5_bbd_runs.csv
+  bbd_factors: tests/data/paper/table4_bbd_factors.csv
+  drop: [X4, X4X6, X4X9, X4X10, "X4^2", "X6^2"]
+  target_deg: 37.36
+
+paper:
+  dir: tests/data/paper           # published tables for the report's side-by-side

@@ -26,9 +26,18 @@ def check_consistency(cfg: dict, source="config"):
         if m not in cfg.get("particles", {}):
             fail(f"particles", f"material {m!r} has no particle description")
     for m, p in cfg.get("particles", {}).items():
-        if p.get("shape") == "sphere" and not p["radius_min"] <= p["radius_max"]:
-            fail(f"particles.{m}.radius_min", "must not exceed radius_max")
+        if p.get("shape") == "sphere":
+            for key in ("radius_min", "radius_max"):
+                if key not in p:
+                    fail(f"particles.{m}.{key}", "a sphere particle needs radius_min and radius_max (m)")
+            if not p["radius_min"] <= p["radius_max"]:
+                fail(f"particles.{m}.radius_min", "must not exceed radius_max")
+        if p.get("shape") == "clump" and not p.get("spheres"):
+            fail(f"particles.{m}.spheres", "a clump needs its member spheres [x, y, z, r]")
     mix = cfg.get("mix", {})
+    for m in particle_mats:
+        if m not in mix.get("volume_ratio", {}):
+            fail("mix.volume_ratio", f"particle material {m!r} has no share in the mix")
     for m in mix.get("volume_ratio", {}):
         if m not in particle_mats:
             fail(f"mix.volume_ratio.{m}", f"unknown particle material (have {particle_mats})")
@@ -80,3 +89,43 @@ def check_consistency(cfg: dict, source="config"):
     prof = cfg.get("profile")
     if prof is not None and prof not in cfg.get("profiles", {}):
         fail("profile", f"{prof!r} is not defined in profiles ({sorted(cfg.get('profiles', {}))})")
+    check_stages(cfg, source)
+
+
+def check_stages(cfg: dict, source="config"):
+    """The design stages (screening, response surface, optimisation, verification)."""
+    def fail(field, msg):
+        raise UserError(f"{source}: {field}: {msg}")
+
+    factors = cfg.get("factors", {})
+    sc = cfg.get("screening", {})
+    pb_factors = sc.get("factors") or sorted(factors, key=lambda f: int(f[1:]))
+    runs = int(sc.get("runs", 12))
+    if len(pb_factors) > runs - 1:
+        fail("screening.runs", f"a PB design of {runs} runs holds at most {runs - 1} factors, "
+                               f"screening.factors has {len(pb_factors)}")
+    rs = cfg.get("response_surface", {})
+    if not rs.get("from_screening", False):
+        if not rs.get("factors"):
+            fail("response_surface.factors", "list the 3-7 factors of the Box-Behnken design "
+                                             "(or set response_surface.from_screening: true)")
+        rs_factors = rs["factors"]
+        if len(rs_factors) < 3 or len(rs_factors) > 7:
+            fail("response_surface.factors", f"a Box-Behnken design needs 3-7 factors, got {len(rs_factors)}")
+        for term in rs.get("drop", []) or []:
+            import re
+            used = re.findall(r"X[0-9]+", term)
+            bad = [f for f in used if f not in rs_factors]
+            if bad:
+                fail("response_surface.drop", f"term {term!r} uses {bad}, not in response_surface.factors "
+                                              f"{rs_factors}")
+    if rs.get("reduction") == "drop" and not rs.get("drop"):
+        fail("response_surface.drop", "reduction 'drop' needs the list of terms to drop")
+    for fid, rng in (rs.get("ranges") or {}).items():
+        if fid in factors and factors[fid]["parameter"] == "restitution" and not 0 < rng["low"]:
+            fail(f"response_surface.ranges.{fid}.low", "a restitution coefficient must be above 0")
+    opt = cfg.get("optimisation", {})
+    if "target_deg" not in opt:
+        fail("optimisation.target_deg", "the measured angle of repose to calibrate to is missing")
+    if not (cfg.get("verification", {}).get("seeds", [1])):
+        fail("verification.seeds", "give at least one seed")

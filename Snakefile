@@ -1,0 +1,40 @@
+# demcal: DEM parameter calibration of the reference paper (PB screen -> Box-Behnken -> optimum
+# -> verification), YADE repose runs driven by `demcal repose`.
+#   snakemake -j2                                   the default study (config/config.yaml)
+#   snakemake -j2 --configfile config/tiny.yaml     the CI-sized study
+#   snakemake -j2 reanalysis                        the paper's own tables, no simulation
+#   snakemake --report results/report.html          self-contained offline report
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/screening.smk"
+include: "workflow/rules/response_surface.smk"
+include: "workflow/rules/optimum.smk"
+include: "workflow/rules/verify.smk"
+include: "workflow/rules/reanalysis.smk"
+include: "workflow/rules/report.smk"
+
+
+localrules: all, pb_setup, pb_collect, bbd_setup, bbd_collect, optimum, verify_summary, study_summary
+
+
+rule all:
+    input:
+        "results/pb/runs.csv",
+        "results/pb/pb_significance.csv",
+        "results/bbd/runs.csv",
+        "results/bbd/bbd_models.json",
+        "results/optimum/optimum.json",
+        "results/verify/summary.json",
+        "results/verify/verification.png",
+        "results/pb/piles.png",
+        "results/bbd/piles.png",
+        "results/verify/piles.png",
+        "results/summary.html",
+        "results/reanalysis/pb_significance.csv",

@@ -1,0 +1,113 @@
+"""The study summary at the top of the report: calibrated parameters, fit quality, verification
+error, and our numbers next to the paper's published ones (tests/data/paper)."""
+from __future__ import annotations
+
+import html
+import json
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from demcal.workflow_tables import to_markdown
+
+WHY_DIFFERENT = (
+    "Our numbers differ from the paper's because the simulations differ, not the statistics "
+    "(`snakemake reanalysis` reproduces the paper's Tables 3, 6 and 7 from its own run tables): the "
+    "paper used EDEM with true JKR cohesion at unprinted particle sizes and cylinder dimensions, we "
+    "run YADE with a DMT-type constant adhesion corrected per pair, coarse-grained spheres and the "
+    "fidelity profile '{profile}' (scaled particles, softened stiffness, faster lift); the angle is "
+    "measured by '{measure}' and each run has its own seed, so the responses, the fitted surfaces and "
+    "hence the calibrated parameters are our own.")
+
+
+def _load(p):
+    return json.loads(Path(p).read_text())
+
+
+def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened_config) -> dict:
+    pb = pd.read_csv(pb_sig)
+    mod = _load(models)
+    opt = _load(optimum)
+    ver = _load(verify)
+    paper_dir = Path(paper_dir)
+    paper = yaml.safe_load((paper_dir / "study.yaml").read_text()) if (paper_dir / "study.yaml").exists() else {}
+    p_pb = pd.read_csv(paper_dir / "table3_pb_significance.csv") if (paper_dir / "table3_pb_significance.csv").exists() else None
+    rows = []
+
+    def add(quantity, ours, theirs, note=""):
+        rows.append({"quantity": quantity, "this study": ours, "paper": theirs, "note": note})
+
+    if p_pb is not None:
+        common = [f for f in pb["factor"] if f in set(p_pb["factor"])]
+        for f in common:
+            ours = pb.set_index("factor").loc[f]
+            theirs = p_pb.set_index("factor").loc[f]
+            add(f"PB p-value {f}", round(float(ours["p"]), 4), theirs["p"], f"effect {ours['effect']:.3g} vs {theirs['effect']}")
+    pbm = paper.get("box_behnken", {})
+    for key in ("R2", "R2_adj", "CV_percent", "adequate_precision", "lack_of_fit_p"):
+        add(f"full model {key}", round(mod["full"].get(key) or float("nan"), 4), pbm.get("full_model", {}).get(key, ""))
+    for key in ("R2", "R2_adj", "adequate_precision", "lack_of_fit_p"):
+        add(f"reduced model {key}", round(mod["reduced"].get(key) or float("nan"), 4), pbm.get("reduced_model", {}).get(key, ""))
+    popt = paper.get("optimum", {})
+    for k, v in opt["calibrated"].items():
+        add(f"calibrated {k}", round(v, 4), popt.get(k, ""), "")
+    pver = paper.get("verification", {})
+    add("target angle (deg)", ver["target_deg"], paper.get("repose_test", {}).get("measured_angle_deg", ""))
+    add("verification mean (deg)", round(ver["simulated_mean_deg"], 3), pver.get("simulated_repose_mean_deg", ""),
+        f"{ver['n_repeats']} seeds")
+    add("verification SD (deg)", None if ver["simulated_sd_deg"] is None else round(ver["simulated_sd_deg"], 3), "")
+    add("verification relative error (%)", round(ver["relative_error_percent"], 2),
+        pver.get("repose_relative_error_percent", ""))
+    comp = pd.DataFrame(rows)
+    why = WHY_DIFFERENT.format(profile=profile, measure=measure)
+    head = {
+        "calibrated": opt["calibrated"],
+        "predicted_deg": opt["predicted_deg"],
+        "n_solutions": opt["n_solutions"],
+        "rule": opt["rule"],
+        "R2_reduced": mod["reduced"]["R2"],
+        "R2_adj_reduced": mod["reduced"]["R2_adj"],
+        "equation": mod["reduced"]["equation_coded"],
+        "verification": ver,
+        "screened_config": screened_config,
+    }
+    return {"comparison": comp, "why": why, "head": head}
+
+
+def render_markdown(s: dict, study_name: str) -> str:
+    h, v = s["head"], s["head"]["verification"]
+    lines = [f"# Study summary: {study_name}", "",
+             "Calibrated parameters (actual units): " + ", ".join(f"{k} = {x:.4g}" for k, x in h["calibrated"].items()),
+             "",
+             f"Reduced model: R2 = {h['R2_reduced']:.3f}, adj. R2 = {h['R2_adj_reduced']:.3f}; {h['equation']}",
+             "",
+             f"Optimum chosen by '{h['rule']}' among {h['n_solutions']} target-hitting solutions; model predicts "
+             f"{h['predicted_deg']:.2f} deg.",
+             "",
+             f"Verification ({v['n_repeats']} seeds): {v['simulated_mean_deg']:.2f} deg"
+             + (f" +- {v['simulated_sd_deg']:.2f}" if v["simulated_sd_deg"] is not None else "")
+             + f" vs target {v['target_deg']:.2f} deg: relative error {v['relative_error_percent']:.2f} %.",
+             "", to_markdown(s["comparison"], "This study next to the paper's published numbers"), "", s["why"], ""]
+    return "\n".join(lines)
+
+
+def render_html(s: dict, study_name: str) -> str:
+    h, v = s["head"], s["head"]["verification"]
+    e = html.escape
+    cal = "".join(f"<tr><td>{e(k)}</td><td>{x:.4g}</td></tr>" for k, x in h["calibrated"].items())
+    comp = s["comparison"].fillna("").to_html(index=False, border=0, classes="cmp")
+    sd = f" &plusmn; {v['simulated_sd_deg']:.2f}" if v["simulated_sd_deg"] is not None else ""
+    return f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>{e(study_name)} summary</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:1em}} table{{border-collapse:collapse}}
+td,th{{border:1px solid #ccc;padding:2px 8px;text-align:left}}</style></head><body>
+<h1>Study summary: {e(study_name)}</h1>
+<h2>Calibrated parameters (actual units)</h2><table>{cal}</table>
+<p>Chosen by <b>{e(h['rule'])}</b> among {h['n_solutions']} solutions that hit the target; model prediction
+{h['predicted_deg']:.2f} deg.</p>
+<h2>Fit quality</h2><p>Reduced model R&sup2; = {h['R2_reduced']:.3f}, adjusted R&sup2; = {h['R2_adj_reduced']:.3f}<br>
+<code>{e(h['equation'])}</code></p>
+<h2>Verification</h2><p>{v['n_repeats']} seeds: {v['simulated_mean_deg']:.2f}{sd} deg against the measured
+{v['target_deg']:.2f} deg: relative error <b>{v['relative_error_percent']:.2f} %</b>.</p>
+<h2>Side by side with the paper</h2>{comp}
+<p>{e(s['why'])}</p></body></html>"""

@@ -1,0 +1,106 @@
+# Config loading and validation, and the helpers the rules use to build the DAG.
+import sys
+from pathlib import Path
+
+import yaml
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+from demcal.errors import UserError
+from demcal import workflow_design as wd
+from demcal.config_checks import check_consistency
+
+ROOT = Path(workflow.basedir)
+
+# `--configfile FILE` replaces the default study; without one the Snakefile reads config/config.yaml.
+if not config.get("study"):
+    _base = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for _k, _v in wd.deep_merge(_base, dict(config)).items():
+        config[_k] = _v
+try:
+    _merged = wd.resolve_extends(dict(config), ROOT)
+except UserError as exc:
+    raise WorkflowError(f"config error: {exc}")
+config.clear()
+config.update(_merged)
+
+# 1. the JSON schema (types, unknown keys, ranges; fills defaults), 2. cross-field checks.
+validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
+try:
+    check_consistency(config, "config")
+except UserError as exc:
+    raise WorkflowError(f"config error: {exc}")
+
+PROFILE = config["profile"]
+MEASURE = config["study"]["measure"]
+RESPONSE = config["study"]["response"]
+PHYSICS = wd.physics_hash(config, PROFILE)
+DEMCAL = f"{sys.executable} -m demcal.cli"
+REPOSE_SCRIPT = str(ROOT / "yade_scripts" / "repose.py")
+YADE_SOURCES = sorted(str(p) for p in (ROOT / "yade_scripts").rglob("*.py"))
+
+# The effective config (defaults filled, `extends` resolved) that every `demcal repose` reads.
+# Rewritten only when it changes; it is not a rule input (the physics hash in params is the
+# rerun trigger), so a new target or drop list does not rerun a single simulation.
+STUDY_CONFIG = wd.write_if_changed(
+    Path("results/config/study_config.yaml"), yaml.safe_dump(config, sort_keys=False))
+
+PB_NAMES = wd.pb_factor_names(config)
+PB_DESIGN = wd.pb_design(config)
+PB_RUNS = list(PB_DESIGN["run"])
+
+
+wildcard_constraints:
+    run=r"\d+",
+    seed=r"\d+",
+    stage="pb|bbd|verify",
+
+
+def bbd_names():
+    """BBD factors: from the config, or (from_screening: true) from the screening checkpoint."""
+    rs = config["response_surface"]
+    if not rs["from_screening"]:
+        return list(rs["factors"])
+    sig = checkpoints.pb_analysis.get().output.significance
+    return wd.selected_factors(sig, config)
+
+
+def bbd_design():
+    return wd.bbd_design(config, bbd_names())
+
+
+def bbd_results(wildcards):
+    return expand("results/bbd/runs/{run}/result.json", run=list(bbd_design()["run"]))
+
+
+def bbd_piles(wildcards):
+    return expand("results/bbd/runs/{run}/pile.png", run=list(bbd_design()["run"]))
+
+
+def pb_set_args(wildcards):
+    return wd.set_args(wd.levels_of_run(config, PB_DESIGN, PB_NAMES, "pb", wildcards.run))
+
+
+def pb_seed(wildcards):
+    return int(wd.run_row(PB_DESIGN, wildcards.run)["seed"])
+
+
+def bbd_set_args(wildcards):
+    names = bbd_names()
+    return wd.set_args(wd.levels_of_run(config, bbd_design(), names, "bbd", wildcards.run))
+
+
+def bbd_seed(wildcards):
+    return int(wd.run_row(bbd_design(), wildcards.run)["seed"])
+
+
+VERIFY_SEEDS = [int(s) for s in config["verification"]["seeds"]]
+
+
+def sim_resources(attempt):
+    return {"mem_mb": 2000, "runtime": 60}
+
+
+def path_from_root(p):
+    p = Path(p)
+    return str(p if p.is_absolute() or p.exists() else ROOT / p)

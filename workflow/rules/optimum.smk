@@ -1,0 +1,20 @@
+# Choose one of the target-hitting optima (config optimisation.choose) and list the alternatives.
+
+
+rule optimum:
+    input:
+        solutions="results/optimum/optimum_solutions.csv",
+        factors="results/bbd/factors.csv",
+        note="results/optimum/optimum_note.txt",
+    output:
+        optimum="results/optimum/optimum.json",
+        sets="results/optimum/set_args.txt",
+        table=report("results/optimum/solutions.csv", caption="../report/optimum.rst", category="4. Optimum"),
+        table_md="results/optimum/solutions.md",
+    params:
+        choose=config["optimisation"]["choose"],
+        target=config["optimisation"]["target_deg"],
+    log:
+        "logs/optimum/optimum.log",
+    script:
+        "../scripts/optimum.py"

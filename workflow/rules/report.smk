@@ -1,0 +1,27 @@
+# Study summary for the report: calibrated parameters, fit quality, verification error and the
+# side-by-side with the paper's published numbers.
+
+
+rule study_summary:
+    input:
+        pb="results/pb/pb_significance.csv",
+        models="results/bbd/bbd_models.json",
+        anova_reduced="results/bbd/bbd_anova_reduced.csv",
+        optimum="results/optimum/optimum.json",
+        verify="results/verify/summary.json",
+        pb_runs="results/pb/runs_detail.csv",
+        bbd_runs="results/bbd/runs_detail.csv",
+    output:
+        html=report("results/summary.html", caption="../report/summary.rst", category="1. Study summary"),
+        comparison="results/comparison_with_paper.csv",
+        md="results/summary.md",
+    params:
+        paper_dir=path_from_root(config["paper"].get("dir", "tests/data/paper")),
+        study=config["study"],
+        profile=PROFILE,
+        screening=config["screening"],
+        response_surface=config["response_surface"],
+    log:
+        "logs/summary.log",
+    script:
+        "../scripts/study_summary.py"

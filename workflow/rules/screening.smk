@@ -1,0 +1,91 @@
+# Plackett-Burman screen: one YADE repose run per design point, then the significance analysis.
+
+
+rule pb_setup:
+    output:
+        factors="results/pb/factors.csv",
+        design="results/pb/design.csv",
+    params:
+        stage="pb",
+        names=PB_NAMES,
+    log:
+        "logs/pb/setup.log",
+    script:
+        "../scripts/stage_setup.py"
+
+
+rule pb_run:
+    input:
+        yade=YADE_SOURCES,
+    output:
+        result="results/pb/runs/{run}/result.json",
+        pile="results/pb/runs/{run}/pile.png",
+    params:
+        seed=pb_seed,
+        sets=pb_set_args,
+        physics=PHYSICS,
+        profile=PROFILE,
+    log:
+        "logs/pb/run_{run}.log",
+    benchmark:
+        "benchmarks/pb/run_{run}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    shell:
+        "OMP_NUM_THREADS=1 {DEMCAL} repose --config {STUDY_CONFIG} --profile {params.profile} "
+        "--seed {params.seed} {params.sets} --out results/pb/runs/{wildcards.run} > {log} 2>&1"
+
+
+rule pb_collect:
+    input:
+        factors="results/pb/factors.csv",
+        design="results/pb/design.csv",
+        results=expand("results/pb/runs/{run}/result.json", run=PB_RUNS),
+    output:
+        runs="results/pb/runs.csv",
+        detail="results/pb/runs_detail.csv",
+        table2=report("results/pb/table2_pb_runs.csv", caption="../report/table2.rst", category="2. Screening (PB)"),
+        table2_md="results/pb/table2_pb_runs.md",
+    params:
+        measure=MEASURE,
+        response=RESPONSE,
+        stage="pb",
+    log:
+        "logs/pb/collect.log",
+    script:
+        "../scripts/collect_runs.py"
+
+
+checkpoint pb_analysis:
+    input:
+        runs="results/pb/runs.csv",
+        factors="results/pb/factors.csv",
+    output:
+        significance="results/pb/pb_significance.csv",
+        summary="results/pb/pb_summary.json",
+        pareto=report("results/pb/pb_pareto.png", caption="../report/pb_pareto.rst", category="2. Screening (PB)"),
+        half_normal=report("results/pb/pb_half_normal.png", caption="../report/pb_half_normal.rst", category="2. Screening (PB)"),
+        table3=report("results/pb/table3_pb_significance.csv", caption="../report/table3.rst", category="2. Screening (PB)"),
+        table3_md="results/pb/table3_pb_significance.md",
+        selected="results/pb/selected_factors.json",
+    params:
+        response=RESPONSE,
+    log:
+        "logs/pb/analysis.log",
+    script:
+        "../scripts/pb_analysis.py"
+
+
+rule piles:
+    input:
+        detail="results/{stage}/runs_detail.csv",
+    output:
+        report("results/{stage}/piles.png", caption="../report/piles.rst", category="6. Pile images", subcategory="{stage}"),
+    params:
+        measure=MEASURE,
+    log:
+        "logs/{stage}/piles.log",
+    script:
+        "../scripts/pile_montage.py"

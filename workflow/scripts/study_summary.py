@@ -1,0 +1,15 @@
+# The report's study summary (HTML + Markdown) and the comparison table with the paper.
+import sys; sys.path.insert(0, __import__("os").path.dirname(__file__))  # noqa: E702
+from pathlib import Path
+
+from _log import to_log
+from demcal import report_summary as rs
+
+smk = snakemake  # noqa: F821
+to_log(smk)
+i, p = smk.input, smk.params
+s = rs.build(i.pb, i.models, i.optimum, i.verify, p.paper_dir, p.profile, smk.config["study"]["measure"],
+             p.response_surface.get("factors"))
+s["comparison"].to_csv(smk.output.comparison, index=False)
+Path(smk.output.md).write_text(rs.render_markdown(s, p.study["name"]))
+Path(smk.output.html).write_text(rs.render_html(s, p.study["name"]))
