@@ -30,9 +30,13 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
     mod = _load(models)
     opt = _load(optimum)
     ver = _load(verify)
-    paper_dir = Path(paper_dir)
-    paper = yaml.safe_load((paper_dir / "study.yaml").read_text()) if (paper_dir / "study.yaml").exists() else {}
-    p_pb = pd.read_csv(paper_dir / "table3_pb_significance.csv") if (paper_dir / "table3_pb_significance.csv").exists() else None
+    paper, p_pb = {}, None
+    if paper_dir:  # config paper.dir: published numbers in the tests/data/paper layout
+        paper_dir = Path(paper_dir)
+        if (paper_dir / "study.yaml").exists():
+            paper = yaml.safe_load((paper_dir / "study.yaml").read_text())
+        if (paper_dir / "table3_pb_significance.csv").exists():
+            p_pb = pd.read_csv(paper_dir / "table3_pb_significance.csv")
     rows = []
 
     def add(quantity, ours, theirs, note=""):
@@ -60,7 +64,8 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
     add("verification relative error (%)", round(ver["relative_error_percent"], 2),
         pver.get("repose_relative_error_percent", ""))
     comp = pd.DataFrame(rows)
-    why = WHY_DIFFERENT.format(profile=profile, measure=measure)
+    why = WHY_DIFFERENT.format(profile=profile, measure=measure) if paper else \
+        "No published numbers given (config paper.dir): the 'paper' column is empty."
     head = {
         "calibrated": opt["calibrated"],
         "predicted_deg": opt["predicted_deg"],

@@ -1,0 +1,70 @@
+# Calibrate your own material: a dry, non-cohesive quartz sand, by config only.
+#   snakemake -j2 --configfile config/examples/dry_sand.yaml
+# One particle material (spheres), one wall material, no adhesion; six contact factors screened
+# by a PB-8, a Box-Behnken on the three that matter most for a dry pile, target 33.0 deg.
+# The numbers are typical literature values for dry silica sand, stated as assumptions, not a
+# measurement: replace materials, ranges and optimisation.target_deg with your own.
+study:
+  name: dry_sand_example
+  description: dry quartz sand, coarse-grained spheres, Hertz-Mindlin + rolling resistance, no cohesion
+  response: repose_angle_deg
+
+materials:
+  sand:  {role: particle, density: 2650.0, young_modulus: 5.0e+7, poisson_ratio: 0.25}
+  steel: {role: wall, density: 7850.0, shear_modulus: 7.9e+10, poisson_ratio: 0.3}
+
+particles:
+  sand: {shape: sphere, radius_min: 1.5e-3, radius_max: 2.0e-3}   # coarse-grained (real d50 ~ 0.5 mm)
+
+mix:
+  volume_ratio: {sand: 1}
+
+contact:
+  mechanisms: [hertz_mindlin, rolling_constant_torque]   # dry: no adhesion mechanism
+  default_pair: sand-sand
+  pairs:
+    sand-sand:  {restitution: 0.5, static_friction: 0.5, rolling_friction: 0.15, surface_energy: 0.0}
+    sand-steel: {restitution: 0.5, static_friction: 0.4, rolling_friction: 0.10, surface_energy: 0.0}
+
+factors:
+  X1: {parameter: restitution,      pair: sand-sand,  low: 0.3,  high: 0.7}
+  X2: {parameter: static_friction,  pair: sand-sand,  low: 0.3,  high: 0.7}
+  X3: {parameter: rolling_friction, pair: sand-sand,  low: 0.05, high: 0.25}
+  X4: {parameter: restitution,      pair: sand-steel, low: 0.3,  high: 0.7}
+  X5: {parameter: static_friction,  pair: sand-steel, low: 0.2,  high: 0.6}
+  X6: {parameter: rolling_friction, pair: sand-steel, low: 0.02, high: 0.18}
+
+repose_test:
+  cylinder_inner_diameter: 0.040
+  cylinder_height: 0.080
+  fill_height: 0.040
+  lift_speed: 1.6667e-3
+  wall_material: steel
+  settled_solid_fraction: 0.58
+
+profile: tiny
+profiles:
+  tiny:     {particle_scale: 1.0, geometry_scale: 1.0, stiffness_reduction: 10, lift_speed_factor: 100,
+             dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_kinetic_ratio: 1.0e-3}
+  standard: {particle_scale: 1.0, geometry_scale: 1.5, stiffness_reduction: 10, lift_speed_factor: 10,
+             dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_kinetic_ratio: 1.0e-3}
+
+screening:
+  runs: 8
+  factors: [X1, X2, X3, X4, X5, X6]
+  p_threshold: 0.1
+
+response_surface:
+  from_screening: false          # set true to let the screen pick the factors (p < p_threshold)
+  factors: [X2, X3, X5]
+  center_points: 3
+  reduction: backward
+
+optimisation:
+  target_deg: 33.0               # replace with your measured angle of repose
+  measured_repeats: 5
+
+verification:
+  seeds: [3001, 3002, 3003]
+
+paper: {}                        # no published study to compare with

@@ -1,0 +1,98 @@
+"""Malformed study configs stop `snakemake -n` before any job, with a message naming the field.
+
+Fast: a dry run never starts YADE. Each case mutates the default config/config.yaml.
+"""
+from __future__ import annotations
+
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def dry_run(tmp_path, cfg, *extra):
+    cfgfile = tmp_path / "study.yaml"
+    cfgfile.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return subprocess.run([str(SNAKEMAKE), "-n", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+                           "--configfile", str(cfgfile), *extra],
+                          capture_output=True, text=True, timeout=300)
+
+
+def _set(path, value):
+    def f(c):
+        *head, last = path.split(".")
+        for k in head:
+            c = c[k]
+        c[last] = value
+    return f
+
+
+def _del(path):
+    def f(c):
+        *head, last = path.split(".")
+        for k in head:
+            c = c[k]
+        del c[last]
+    return f
+
+
+def _chain(*fs):
+    def f(c):
+        for g in fs:
+            g(c)
+    return f
+
+
+CASES = {
+    # id: (mutation, text the message must contain)
+    "wrong_type_density": (_set("materials.RRS.density", "heavy"), "density"),
+    "unknown_key_material": (_set("materials.RRS.densty", 1130.0), "densty"),
+    "unknown_section": (_set("screnning", {"runs": 12}), "screnning"),
+    "low_ge_high": (_chain(_set("factors.X4.low", 0.3), _set("factors.X4.high", 0.1)), "factors.X4"),
+    "negative_density": (_set("materials.RHB.density", -500.0), "density"),
+    "missing_material": (_del("materials.RHB"), "RHB"),
+    "empty_screen_design": (_set("screening.factors", []), "factors"),
+    "unknown_factor_in_screen": (_set("screening.factors", ["X4", "X99"]), "X99"),
+    "bbd_two_factors": (_set("response_surface.factors", ["X4", "X6"]), "response_surface"),
+    "bbd_range_low_ge_high": (_set("response_surface.ranges.X9", {"low": 1.5, "high": 0.5}),
+                              "response_surface.ranges.X9"),
+    "drop_term_outside_bbd": (_set("response_surface.drop", ["X5", "X4^2"]), "response_surface.drop"),
+    "pb_runs_not_a_pb_size": (_set("screening.runs", 10), "runs"),
+    "pb_too_small": (_set("screening.runs", 8), "screening.runs"),
+    "restitution_above_one": (_set("contact.pairs.RRS-RRS.restitution", 1.5), "restitution"),
+    "missing_target": (_del("optimisation.target_deg"), "target_deg"),
+    "undefined_profile": (_set("profile", "huge"), "profile"),
+    "negative_seed": (_set("verification.seeds", [-1, 2]), "seeds"),
+    "factor_on_unknown_pair": (_set("factors.X1.pair", "RHB-glass"), "factors.X1.pair"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_malformed_config_fails_before_any_job(tmp_path, case):
+    mutate, field = CASES[case]
+    cfg = copy.deepcopy(BASE)
+    mutate(cfg)
+    res = dry_run(tmp_path, cfg)
+    out = res.stdout + res.stderr
+    assert res.returncode != 0, out
+    assert field in out, out
+    assert "Job stats" not in out and "rule pb_run" not in out, out  # nothing was scheduled
+    assert not (tmp_path / "results").exists() or not any((tmp_path / "results").rglob("*.json"))
+
+
+@pytest.mark.parametrize("cfgfile", ["config/config.yaml", "config/tiny.yaml",
+                                     "config/examples/dry_sand.yaml"])
+def test_shipped_configs_dry_run(tmp_path, cfgfile):
+    if not (ROOT / cfgfile).exists():
+        pytest.skip(f"{cfgfile} not present")
+    res = subprocess.run([str(SNAKEMAKE), "-n", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+                          "--configfile", str(ROOT / cfgfile)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "pb_run" in res.stdout

@@ -1,0 +1,112 @@
+"""End to end: config/tiny.yaml through the whole DAG on real YADE, then the report, then a
+rerun that must do nothing.
+
+Slow (real simulations, ~25 runs of 40-150 s on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
+(resuming whatever is missing there) instead of a fresh temporary folder.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from demcal.stats import designs, tables
+
+ROOT = Path(__file__).resolve().parents[2]
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+CONFIG = ROOT / "config" / "tiny.yaml"
+
+pytestmark = [pytest.mark.yade, pytest.mark.slow]
+
+
+def smk(workdir, *args, timeout=3600):
+    return subprocess.run([str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
+                           "--configfile", str(CONFIG), *args], capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    wd = Path(os.environ.get("DEMCAL_E2E_WORKDIR") or tmp_path_factory.mktemp("tiny"))
+    res = smk(wd, "-j2", "--keep-going", "--rerun-incomplete")
+    assert res.returncode == 0, res.stdout[-5000:] + res.stderr[-5000:]
+    rep = smk(wd, "--report", str(wd / "results" / "report.html"), timeout=600)
+    assert rep.returncode == 0, rep.stdout[-3000:] + rep.stderr[-3000:]
+    return wd
+
+
+EXPECTED = [
+    "pb/factors.csv", "pb/design.csv", "pb/runs.csv", "pb/runs_detail.csv", "pb/pb_significance.csv",
+    "pb/pb_summary.json", "pb/pb_pareto.png", "pb/pb_half_normal.png", "pb/table2_pb_runs.csv",
+    "pb/table2_pb_runs.md", "pb/table3_pb_significance.csv", "pb/table3_pb_significance.md", "pb/piles.png",
+    "bbd/factors.csv", "bbd/design.csv", "bbd/runs.csv", "bbd/bbd_anova_full.csv", "bbd/bbd_anova_reduced.csv",
+    "bbd/bbd_models.json", "bbd/bbd_diagnostics.csv", "bbd/table5_bbd_runs.csv", "bbd/table5_bbd_runs.md",
+    "bbd/table6_anova_full.csv", "bbd/table6_anova_full.md", "bbd/table7_anova_reduced.csv",
+    "bbd/table7_anova_reduced.md", "bbd/bbd_reduced_predicted_vs_actual.png", "bbd/piles.png",
+    "optimum/optimum.json", "optimum/optimum_solutions.csv", "optimum/solutions.csv", "optimum/solutions.md",
+    "optimum/set_args.txt", "verify/summary.json", "verify/verification.png", "verify/runs.csv",
+    "verify/piles.png", "summary.html", "summary.md", "comparison_with_paper.csv", "report.html",
+]
+
+
+def test_every_output_exists(workdir):
+    missing = [p for p in EXPECTED if not (workdir / "results" / p).is_file()]
+    assert not missing
+    assert any((workdir / "results" / "bbd" / "surfaces").glob("*.png"))
+    for stage, n in (("pb", 8), ("bbd", 14)):
+        assert len(list((workdir / "results" / stage / "runs").glob("*/pile.png"))) == n
+
+
+def test_run_tables_parse_and_match_results(workdir):
+    r = workdir / "results"
+    for stage, kind, n in (("pb", "pb", 8), ("bbd", "bbd", 14)):
+        f = tables.read_factors(r / stage / "factors.csv", kind=kind)
+        runs = tables.read_runs(r / stage / "runs.csv", f)
+        assert len(runs) == n
+        designs.validate_design(runs, kind, list(f["factor"]))
+        for _, row in runs.iterrows():
+            res = json.loads((r / stage / "runs" / f"{int(row['run']):02d}" / "result.json").read_text())
+            assert math.isclose(row["repose_angle_deg"], res["angle_deg"], abs_tol=1e-4)
+        paper_style = pd.read_csv(r / stage / ("table2_pb_runs.csv" if stage == "pb" else "table5_bbd_runs.csv"))
+        assert paper_style.equals(pd.read_csv(r / stage / "runs.csv"))
+    for t in ("pb/table3_pb_significance.csv", "bbd/table6_anova_full.csv", "bbd/table7_anova_reduced.csv"):
+        df = pd.read_csv(r / t)
+        assert len(df) > 0 and "p" in df
+
+
+def test_verify_summary_agrees_with_runs(workdir):
+    r = workdir / "results"
+    s = json.loads((r / "verify" / "summary.json").read_text())
+    opt = json.loads((r / "optimum" / "optimum.json").read_text())
+    runs = pd.read_csv(r / "verify" / "runs.csv")
+    assert s["n_repeats"] == len(runs) == 2
+    assert math.isclose(s["simulated_mean_deg"], runs["repose_angle_deg"].mean(), rel_tol=1e-9)
+    assert math.isclose(s["simulated_sd_deg"], runs["repose_angle_deg"].std(ddof=1), rel_tol=1e-9)
+    assert math.isclose(s["relative_error_percent"],
+                        100 * abs(s["simulated_mean_deg"] - s["target_deg"]) / s["target_deg"], rel_tol=1e-9)
+    assert s["target_deg"] == 37.36
+    assert s["calibrated"] == opt["calibrated"]
+    f = pd.read_csv(r / "bbd" / "factors.csv").set_index("factor")
+    for k, v in s["calibrated"].items():
+        assert f.loc[k, "low"] - 1e-9 <= v <= f.loc[k, "high"] + 1e-9
+    for seed in s["seeds"]:
+        res = json.loads((r / "verify" / "runs" / str(seed) / "result.json").read_text())
+        assert res["seed"] == seed
+        for k, v in s["calibrated"].items():
+            assert math.isclose(res["factor_levels"][k], v, rel_tol=1e-8)
+
+
+def test_report_renders(workdir):
+    html = (workdir / "results" / "report.html").read_text(errors="replace")
+    assert len(html) > 100_000 and "Study summary" in html
+
+
+def test_rerun_does_nothing(workdir):
+    res = smk(workdir, "-n", timeout=600)
+    assert res.returncode == 0
+    assert "Nothing to be done" in res.stdout + res.stderr, res.stdout[-3000:]
