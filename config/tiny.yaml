@@ -8,7 +8,10 @@ study:
 profile: tiny
 screening:
   runs: 8                         # PB-8: 4 factors + 3 dummy columns for the error estimate
-  factors: [X4, X6, X9, X10]
+  # Factors whose corners keep a measurable pile at the tiny profile: with X6, X9 and X10 all low
+  # (Table 1 ranges) tiny piles spread out of the domain or are too flat to fit (measured
+  # 2026-12-13: exit 3 "particles left the domain", and a flank with 2 surface points).
+  factors: [X1, X3, X4, X7]
 response_surface:
   factors: [X6, X9, X10]
   center_points: 2                # 12 edge + 2 centre = 14 runs (2 centres give 1 pure-error df)

@@ -1,0 +1,72 @@
+"""Kill the workflow (SIGKILL, like a crash) during the PB fan-out, rerun it, and check that only
+the missing runs execute and that the results equal those of an uninterrupted run.
+
+Uses the first four PB runs of config/tiny.yaml as targets so it stays a few minutes long.
+"""
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+CONFIG = ROOT / "config" / "tiny.yaml"
+RUNS = ["01", "02", "03", "04"]
+
+pytestmark = [pytest.mark.yade, pytest.mark.slow]
+
+
+def cmd(workdir, *args):
+    targets = [f"results/pb/runs/{r}/result.json" for r in RUNS]
+    return [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
+            "--configfile", str(CONFIG), *args, *targets]
+
+
+def done(workdir):
+    return sorted(r for r in RUNS if (workdir / "results" / "pb" / "runs" / r / "result.json").is_file())
+
+
+def angles(workdir):
+    return {r: json.loads((workdir / "results/pb/runs" / r / "result.json").read_text())["angle_deg"] for r in RUNS}
+
+
+def test_kill_during_fan_out_then_resume(tmp_path):
+    killed, ref = tmp_path / "killed", tmp_path / "reference"
+    killed.mkdir()
+    ref.mkdir()
+    proc = subprocess.Popen(cmd(killed, "-j2"), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    t0 = time.time()
+    while len(done(killed)) < 1 and time.time() - t0 < 900:
+        time.sleep(1)
+    children = psutil.Process(proc.pid).children(recursive=True)
+    proc.kill()  # the scheduler first, so it starts nothing new, then every job it had started
+    for p in children:
+        try:
+            p.kill()
+        except psutil.NoSuchProcess:
+            pass
+    proc.kill()
+    proc.wait()
+    before = done(killed)
+    assert 1 <= len(before) < len(RUNS), before
+    mtimes = {r: (killed / "results/pb/runs" / r / "result.json").stat().st_mtime for r in before}
+
+    subprocess.run(cmd(killed, "--unlock"), check=True, capture_output=True)
+    res = subprocess.run(cmd(killed, "-j2", "--rerun-incomplete"), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-4000:]
+    ran = sorted(set(re.findall(r"wildcards: run=(\d+)", res.stdout + res.stderr)))
+    assert ran == sorted(set(RUNS) - set(before)), (ran, before)
+    for r in before:  # finished runs were not touched
+        assert (killed / "results/pb/runs" / r / "result.json").stat().st_mtime == mtimes[r]
+
+    res = subprocess.run(cmd(ref, "-j2"), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-4000:]
+    assert angles(killed) == angles(ref)  # same config + seed => same numbers
