@@ -21,7 +21,7 @@ include: "workflow/rules/reanalysis.smk"
 include: "workflow/rules/report.smk"
 
 
-localrules: all, pb_setup, pb_collect, bbd_setup, bbd_collect, optimum, verify_summary, study_summary
+localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, piles, study_summary, reanalysis
 
 
 rule all:

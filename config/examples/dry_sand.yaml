@@ -44,7 +44,7 @@ repose_test:
 
 profile: tiny
 profiles:
-  tiny:     {particle_scale: 1.0, geometry_scale: 1.0, stiffness_reduction: 10, lift_speed_factor: 100,
+  tiny:     {particle_scale: 1.0, geometry_scale: 0.75, stiffness_reduction: 10, lift_speed_factor: 100,
              dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_kinetic_ratio: 1.0e-3}
   standard: {particle_scale: 1.0, geometry_scale: 1.5, stiffness_reduction: 10, lift_speed_factor: 10,
              dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_kinetic_ratio: 1.0e-3}

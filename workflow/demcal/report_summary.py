@@ -25,7 +25,19 @@ def _load(p):
     return json.loads(Path(p).read_text())
 
 
-def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened_config) -> dict:
+def _anova_rows(add, ours_csv, paper_csv, label):
+    if not ours_csv or not Path(ours_csv).exists() or not Path(paper_csv).exists():
+        return
+    ours = pd.read_csv(ours_csv).set_index("source")
+    theirs = pd.read_csv(paper_csv, dtype=str).set_index("source")
+    for src in ours.index:
+        if src in theirs.index:
+            add(f"{label} p {src}", f"{float(ours.loc[src, 'p']):.3g}", theirs.loc[src, "p"],
+                f"SS {float(ours.loc[src, 'sum_sq']):.4g} vs {theirs.loc[src, 'sum_sq']}")
+
+
+def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened_config,
+          anova_full=None, anova_reduced=None) -> dict:
     pb = pd.read_csv(pb_sig)
     mod = _load(models)
     opt = _load(optimum)
@@ -47,7 +59,10 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
         for f in common:
             ours = pb.set_index("factor").loc[f]
             theirs = p_pb.set_index("factor").loc[f]
-            add(f"PB p-value {f}", round(float(ours["p"]), 4), theirs["p"], f"effect {ours['effect']:.3g} vs {theirs['effect']}")
+            add(f"PB p-value {f}", f"{float(ours['p']):.3g}", theirs["p"], f"effect {ours['effect']:.3g} vs {theirs['effect']}")
+    if paper_dir:
+        _anova_rows(add, anova_full, Path(paper_dir) / "table6_anova_full.csv", "Table 6")
+        _anova_rows(add, anova_reduced, Path(paper_dir) / "table7_anova_reduced.csv", "Table 7")
     pbm = paper.get("box_behnken", {})
     for key in ("R2", "R2_adj", "CV_percent", "adequate_precision", "lack_of_fit_p"):
         add(f"full model {key}", round(mod["full"].get(key) or float("nan"), 4), pbm.get("full_model", {}).get(key, ""))

@@ -6,6 +6,7 @@ rule study_summary:
     input:
         pb="results/pb/pb_significance.csv",
         models="results/bbd/bbd_models.json",
+        anova_full="results/bbd/bbd_anova_full.csv",
         anova_reduced="results/bbd/bbd_anova_reduced.csv",
         optimum="results/optimum/optimum.json",
         verify="results/verify/summary.json",
