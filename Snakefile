@@ -37,4 +37,5 @@ rule all:
         "results/bbd/piles.png",
         "results/verify/piles.png",
         "results/summary.html",
+        "results/reanalysis/pb_significance.csv",
 

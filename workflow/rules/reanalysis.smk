@@ -8,11 +8,12 @@ rule reanalysis:
         bbd_runs=path_from_root(config["reanalysis"]["bbd_runs"]),
         bbd_factors=path_from_root(config["reanalysis"]["bbd_factors"]),
     output:
-        significance="results/reanalysis/pb_significance.csv",
+        significance=report("results/reanalysis/pb_significance.csv", caption="../report/reanalysis.rst", category="7. Reanalysis of the paper's tables"),
+        pareto=report("results/reanalysis/pb_pareto.png", caption="../report/reanalysis.rst", category="7. Reanalysis of the paper's tables"),
         models="results/reanalysis/bbd_models.json",
-        anova_full="results/reanalysis/bbd_anova_full.csv",
-        anova_reduced="results/reanalysis/bbd_anova_reduced.csv",
-        solutions="results/reanalysis/optimum_solutions.csv",
+        anova_full=report("results/reanalysis/bbd_anova_full.csv", caption="../report/reanalysis.rst", category="7. Reanalysis of the paper's tables"),
+        anova_reduced=report("results/reanalysis/bbd_anova_reduced.csv", caption="../report/reanalysis.rst", category="7. Reanalysis of the paper's tables"),
+        solutions=report("results/reanalysis/optimum_solutions.csv", caption="../report/reanalysis.rst", category="7. Reanalysis of the paper's tables"),
     params:
         drop=config["reanalysis"]["drop"],
         target=config["reanalysis"]["target_deg"],
