@@ -5,6 +5,7 @@ Fast: a dry run never starts YADE. Each case mutates the default config/config.y
 from __future__ import annotations
 
 import copy
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -96,3 +97,16 @@ def test_shipped_configs_dry_run(tmp_path, cfgfile):
                           "--configfile", str(ROOT / cfgfile)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "pb_run" in res.stdout
+
+
+def test_extends_chain_and_screening_checkpoint(tmp_path):
+    """A study that extends tiny.yaml (which extends config.yaml) and takes its BBD factors from the
+    screening checkpoint: the DAG builds, with tiny's PB-8 and two verification seeds."""
+    cfgfile = tmp_path / "fs.yaml"
+    cfgfile.write_text("extends: config/tiny.yaml\nresponse_surface:\n  from_screening: true\n  factors: null\n")
+    res = subprocess.run([str(SNAKEMAKE), "-n", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+                          "--configfile", str(cfgfile)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    stats = res.stdout.split("Job stats:")[1]
+    assert re.search(r"pb_run\s+8\b", stats) and re.search(r"verify_run\s+2\b", stats), stats
+    assert "bbd_run" not in stats  # unknown until the screening checkpoint has run

@@ -12,8 +12,9 @@ from demcal.config_checks import check_consistency
 
 ROOT = Path(workflow.basedir)
 
-# `--configfile FILE` replaces the default study; without one the Snakefile reads config/config.yaml.
-if not config.get("study"):
+# `--configfile FILE` replaces the default study (a file with `extends:` builds on another one);
+# without either the Snakefile reads config/config.yaml.
+if not config.get("study") and "extends" not in config:
     _base = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     for _k, _v in wd.deep_merge(_base, dict(config)).items():
         config[_k] = _v

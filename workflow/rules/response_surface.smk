@@ -1,10 +1,14 @@
 # Box-Behnken design on the chosen factors (others at baseline), its runs, the full and reduced
 # quadratic models, ANOVA, diagnostics and response surfaces.
 
+# from_screening: true makes the BBD wait for the screening checkpoint (its factors are the
+# significant ones); otherwise the BBD factors are in the config and the BBD runs need no PB run.
+SCREEN_INPUT = "results/pb/pb_significance.csv" if config["response_surface"]["from_screening"] else []
+
 
 rule bbd_setup:
     input:
-        selected="results/pb/selected_factors.json" if config["response_surface"]["from_screening"] else [],
+        screen=SCREEN_INPUT,
     output:
         factors="results/bbd/factors.csv",
         design="results/bbd/design.csv",
@@ -20,6 +24,7 @@ rule bbd_setup:
 rule bbd_run:
     input:
         yade=YADE_SOURCES,
+        screen=SCREEN_INPUT,
     output:
         result="results/bbd/runs/{run}/result.json",
         pile="results/bbd/runs/{run}/pile.png",
