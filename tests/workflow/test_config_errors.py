@@ -107,6 +107,6 @@ def test_extends_chain_and_screening_checkpoint(tmp_path):
     res = subprocess.run([str(SNAKEMAKE), "-n", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
                           "--configfile", str(cfgfile)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
-    stats = res.stdout.split("Job stats:")[1]
+    stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]  # the table only
     assert re.search(r"pb_run\s+8\b", stats) and re.search(r"verify_run\s+2\b", stats), stats
     assert "bbd_run" not in stats  # unknown until the screening checkpoint has run
