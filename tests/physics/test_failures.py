@@ -26,18 +26,27 @@ def _demcal(*args, cfg_path=None):
 
 
 def test_time_step_far_above_critical_fails_with_a_reason(tmp_path):
-    import yaml
+    """The config schema caps dt_safety at 1; the YADE script itself must still catch a run that
+    diverges, so the resolved parameters are given 30 x the P-wave critical step directly."""
     cfg = load_config()
-    cfg["profiles"]["tiny"]["dt_safety"] = 30.0    # 30 x the P-wave critical step
+    params = repose_params(cfg, "tiny", 1, {})
+    params["numerics"]["dt_safety"] = 30.0
+    with pytest.raises(yade_runner.SimulationError, match="diverged|left the domain"):
+        yade_runner.run_script("repose.py", params, tmp_path)
+    assert not (tmp_path / "result.json").exists()
+    assert (tmp_path / "log.txt").exists()
+
+
+def test_cli_refuses_an_unstable_time_step_before_simulating(tmp_path):
+    import yaml
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    cfg["profiles"]["tiny"]["dt_safety"] = 30.0
     path = tmp_path / "unstable.yaml"
     path.write_text(yaml.safe_dump(cfg))
-    out = tmp_path / "run"
-    proc = _demcal("--out", str(out), cfg_path=path)
-    assert proc.returncode == 3, proc.stdout + proc.stderr
-    assert "diverged" in proc.stdout or "left the domain" in proc.stdout, proc.stdout
-    assert not (out / "result.json").exists()
-    assert not (out / "yade" / "result.json").exists()
-    assert (out / "yade" / "log.txt").exists()
+    proc = _demcal("--out", str(tmp_path / "run"), cfg_path=path)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert "dt_safety" in proc.stderr
+    assert not (tmp_path / "run").exists()
 
 
 def test_never_at_rest_fails_with_a_reason(tmp_path):
