@@ -160,11 +160,13 @@ def test_same_seed_same_result(runs):
 
 
 def test_diverging_run_fails_with_exit_3_and_no_result(runs):
+    """The CLI refuses dt_safety > 1 from a config file before simulating (schema, exit 2); the
+    resolved parameters given straight to the YADE script must still fail as a diverged run."""
     rc, err = runs["diverging"]
-    assert rc == 3
+    assert rc == 2
+    assert not (runs["root"] / "diverging").exists()
     assert err is not None and "exit 3" in err
-    for d in ("diverging", "diverging2"):
-        assert not (runs["root"] / d / "result.json").exists()
-        assert not (runs["root"] / d / "yade" / "result.json").exists()
-    log = (runs["root"] / "diverging" / "yade" / "log.txt").read_text()
+    assert not (runs["root"] / "diverging2" / "result.json").exists()
+    assert not (runs["root"] / "diverging2" / "yade" / "result.json").exists()
+    log = (runs["root"] / "diverging2" / "yade" / "log.txt").read_text()
     assert "SIMULATION FAILED" in log

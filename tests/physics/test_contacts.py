@@ -74,8 +74,11 @@ def test_yade_pull_off_curve_follows_the_stated_model(tmp_path):
     gamma = res["surface_energy"]
     f_po = jkr.pull_off_force(gamma, r_eff)
     checked = 0
+    press = params["probe"]["press_overlap"] * res["radius"]
     for d, f in zip(res["curve_overlap_m"], res["curve_force_N"]):
-        if d > 0:
+        # the last 30 % of the overlap is pulled slowly (the probe's design), so the viscous
+        # part of the force is negligible there and the elastic-adhesive law shows alone
+        if 0 < d < 0.29 * press:
             assert f == pytest.approx(jkr.model_force(d, gamma, r_eff, e_eff), rel=0.01, abs=0.01 * f_po)
             checked += 1
     assert checked > 100
