@@ -9,13 +9,12 @@ particles.csv, bonds.csv, log.txt).
 from __future__ import annotations
 
 import copy
-import json
-import os
 import shutil
 import time
 from pathlib import Path
 
 from demcal.config import load_config
+from demcal.results_io import write_json_atomic
 from demcal.sim.params import bending_params, parse_set_options
 from demcal.sim.yade_runner import SimulationError, run_script
 
@@ -116,9 +115,7 @@ def run_bending(cfg: dict, profile: str, seed: int, levels: dict, out: Path,
         "parameters": params,
         "simulation": sim,
     }
-    tmp = out / f"result.json.tmp{os.getpid()}"
-    tmp.write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
-    os.replace(tmp, final)
+    write_json_atomic(final, result)
     return result
 
 

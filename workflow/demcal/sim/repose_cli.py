@@ -6,12 +6,11 @@ view with the fitted flank lines), and DIR/yade/ (params.json, particles.csv, lo
 """
 from __future__ import annotations
 
-import json
-import os
 import time
 from pathlib import Path
 
 from demcal.config import load_config
+from demcal.results_io import write_json_atomic
 from demcal.sim.params import parse_set_options, repose_params
 from demcal.sim.yade_runner import SimulationError, run_script
 
@@ -77,9 +76,7 @@ def run_repose(cfg: dict, profile: str, seed: int, levels: dict, out: Path) -> d
         "simulation": sim,
         "measurement": {"geometric": angles["geometric"], "image": angles["image"]},
     }
-    tmp = out / f"result.json.tmp{os.getpid()}"
-    tmp.write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
-    os.replace(tmp, final)
+    write_json_atomic(final, result)
     return result
 
 
