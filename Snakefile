@@ -18,10 +18,11 @@ include: "workflow/rules/response_surface.smk"
 include: "workflow/rules/optimum.smk"
 include: "workflow/rules/verify.smk"
 include: "workflow/rules/reanalysis.smk"
+include: "workflow/rules/convergence.smk"
 include: "workflow/rules/report.smk"
 
 
-localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, piles, study_summary, reanalysis
+localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, piles, study_summary, reanalysis, convergence, conv_table
 
 
 rule all:

@@ -83,6 +83,20 @@ profiles:
   paper:    {particle_scale: 1.0, geometry_scale: 1.0, stiffness_reduction: 1, lift_speed_factor: 1,
              dt_safety: 0.3, settle_max_time: 3.0, rest_max_time: 10.0, rest_speed_fraction: 0.02, rest_moving_fraction: 0.01}
 
+# Convergence study (`snakemake -j2 convergence`, not part of the default target): each knob of a
+# base profile is refined by the factor below (one at a time), every variant runs the same
+# seeds, and a refinement whose mean-angle shift stays within +-tolerance_deg (95 % interval,
+# seed spread included) leaves that knob converged. Table: results/convergence/table.md.
+convergence:
+  profiles: [tiny]
+  seeds: [101, 102, 103]
+  tolerance_deg: 1.0
+  refine_by:
+    particle_scale: 0.8           # 20 % smaller particles: ~1.95x as many
+    dt_safety: 0.5                # half the time step
+    stiffness_reduction: 0.3      # particles 3.3x stiffer
+    lift_speed_factor: 0.3        # cylinder lifted 3.3x slower
+
 # Compressed-mat bending verification (paper: pressed at 100 mm/min to 20 kN, held 60 s; bending
 # strength simulated 50,300 Pa vs measured 51,009 Pa, R2 0.976 between the curves). The paper
 # prints neither the mould nor the bending rig; the defaults below are stated assumptions:

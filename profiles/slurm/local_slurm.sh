@@ -98,19 +98,30 @@ mkdir -p "$OUT"
   --workflow-profile "$ROOT/profiles/slurm" "${TARGETS[@]}"
 echo "SLURM run finished in $(( $(date +%s) - T0 )) s"
 
-# same numbers as the local run (results/ of this checkout)
+# same numbers as the local run (results/ of this checkout): every simulated result.json, all
+# fields but wall times and host-dependent timings
 "$VENV/bin/python" - "$OUT" "$ROOT" <<'PY'
 import json, sys
 from pathlib import Path
 out, root = Path(sys.argv[1]), Path(sys.argv[2])
-n = 0
-for f in sorted((out / "results").glob("*/runs/*/result.json")):
+def strip(d):
+    if isinstance(d, dict):
+        return {k: strip(v) for k, v in d.items() if "wall_time" not in k}
+    return d
+n, missing = 0, []
+for f in sorted((out / "results").glob("**/runs/*/result.json")):
     local = root / f.relative_to(out)
     if not local.exists():
-        print(f"no local result for {f.relative_to(out)}"); continue
-    a, b = json.loads(f.read_text())["angle_deg"], json.loads(local.read_text())["angle_deg"]
-    assert a == b, (f, a, b)
+        missing.append(str(f.relative_to(out))); continue
+    a, b = strip(json.loads(f.read_text())), strip(json.loads(local.read_text()))
+    assert a == b, f"{f.relative_to(out)} differs from the local run"
     n += 1
-print(f"{n} run(s) identical to the local run")
+for f in ("results/verify/summary.json", "results/optimum/optimum.json"):
+    if (out / f).exists() and (root / f).exists():
+        assert json.loads((out / f).read_text()) == json.loads((root / f).read_text()), f
+        print(f"{f}: identical")
+assert not missing, f"no local result to compare for {missing}: run the same config locally first"
 assert n > 0, "nothing compared"
+print(f"{n} run(s) identical to the local run (all fields but wall times)")
 PY
+echo "local_slurm.sh: total $(( $(date +%s) - T0 )) s"

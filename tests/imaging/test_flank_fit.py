@@ -46,3 +46,21 @@ def test_bad_fractions(toe, crest):
 def test_too_few_points_names_flank():
     with pytest.raises(UserError, match="left flank.*need at least 3"):
         fit_flank(np.array([0.0, 1.0]), np.array([1.0, 0.5]), pile_height=1.0, what="left flank")
+
+
+def test_vertical_and_overhanging_walls_and_rising_lines():
+    """The angle runs on past vertical (measured inside the pile from the floor); a line that
+    rises outward beyond the overhang tolerance is refused, never reported as an angle."""
+    from demcal.measure.flank_fit import MAX_OVERHANG_DEG
+    h = np.linspace(0.0, 1.0, 50)
+    wall = fit_flank(np.full(h.size, 0.3), h, pile_height=1.0)
+    assert wall.angle_deg == pytest.approx(90.0)
+    lean = 3.0  # deg past vertical: the wall's top leans out
+    over = fit_flank(0.3 + h * math.tan(math.radians(lean)), h, pile_height=1.0)
+    assert over.angle_deg == pytest.approx(90.0 + lean)
+    s = np.linspace(0.0, 1.0, 50)
+    with pytest.raises(UserError, match="rises outward"):
+        fit_flank(s, 0.2 + 0.5 * s, pile_height=1.0)
+    steep = 90.0 + MAX_OVERHANG_DEG + 2.0
+    with pytest.raises(UserError, match="rises outward"):
+        fit_flank(0.3 + h * math.tan(math.radians(steep - 90.0)), h, pile_height=1.0)

@@ -107,5 +107,40 @@ def test_geometric_bad_inputs():
         geometric_angle(df, n_half_planes=3)
     with pytest.raises(UserError, match="empty"):
         geometric_angle(df.iloc[:0])
-    with pytest.raises(UserError, match="half-plane"):
-        geometric_angle(df, bin_width_m=0.2)  # one bin per flank: nothing to fit
+    with pytest.raises(UserError, match="planes could be fitted"):
+        geometric_angle(df, step_m=0.2)  # one sample per flank: nothing to fit
+
+
+def test_particles_lying_apart_are_not_the_pile():
+    """Spheres that rolled away and lie alone on the floor (tops at 2 radii, inside the fitted
+    height band of a low pile) must not flatten the flank: both measurements drop them."""
+    import pandas as pd
+    df = sphere_cone(25.0, base_radius=0.03, seed=5, rolled_out=0)
+    loose = pd.DataFrame({"x": np.linspace(-0.09, 0.09, 10), "y": 0.0, "z": 0.002, "radius": 0.002})
+    loose = loose[np.abs(loose.x) > 0.05]
+    both = pd.concat([df, loose], ignore_index=True)
+    g, g_loose = geometric_angle(df, n_half_planes=2), geometric_angle(both, n_half_planes=2)
+    assert g_loose.angle_deg == pytest.approx(g.angle_deg, abs=1e-9)
+    views, _ = measure_front_views(both, pixel_size_m=PIXEL, azimuths_deg=(0.0,))
+    assert views.angle_deg == pytest.approx(g_loose.angle_deg, abs=2.0)
+
+
+def test_section_equals_outline_on_a_cone(cone):
+    """On an axisymmetric cone a 3-diameter cross-section and the whole outline agree."""
+    alpha, df = cone
+    assert geometric_angle(df, depth_m=0.012).angle_deg == pytest.approx(alpha, abs=1.5)
+
+
+def test_a_flank_rising_outward_is_refused():
+    """A thin post with a ramp climbing outward on its right: that flank's line rises outward,
+    which no pile flank does; both measurements refuse it instead of reporting a negative angle."""
+    import pandas as pd
+    rows = [(x, 0.0, z, 0.002) for x in np.arange(0, 0.1, 0.004)
+            for z in np.arange(0.002, 0.002 + 0.3 * x + 1e-9, 0.004)]
+    rows += [(-0.004, 0.0, z, 0.002) for z in np.arange(0.002, 0.05, 0.004)]
+    df = pd.DataFrame(rows, columns=["x", "y", "z", "radius"])
+    with pytest.raises(UserError, match="right flank.*rises outward"):
+        geometric_angle(df, n_half_planes=2)
+    img = render_front_view(df, pixel_size_m=PIXEL)
+    with pytest.raises(UserError, match="right flank.*rises outward"):
+        measure_image_angle(img, floor_row=front_view_floor_row(img))

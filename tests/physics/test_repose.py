@@ -60,10 +60,6 @@ def test_mean_angle_rises_from_low_to_high_level(factor_runs, fid):
     assert mean["high"] > mean["low"]
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "known gap (issue 3 stays open): at the tiny profile the silhouette (image) angle exceeds the "
-    "axial-slab (geometric) angle by 1-4 deg on flat piles and by up to ~24 deg on domed cohesive "
-    "piles a few particles high; seen 2026-12-13, see README 'Status'"))
 def test_geometric_and_image_angles_agree_within_2_deg(factor_runs):
     """Per run, and for the mean of each factor level (the figure the calibration uses)."""
     diffs = {case[:4]: r["angle_deg"] - r["angle_image_deg"] for case, r in factor_runs.items()}

@@ -169,6 +169,32 @@ properties:
         rest_kinetic_ratio: {$ref: "#/$defs/positive"}
       additionalProperties: {type: [number, integer, boolean, string]}
 
+  convergence:
+    description: "`snakemake -j2 convergence`: refine one profile knob at a time, same seeds, judge the shift"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      profiles:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string}
+        default: [tiny]
+      seeds:
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {$ref: "#/$defs/seed"}
+        default: [101, 102, 103]
+      tolerance_deg: {$ref: "#/$defs/positive", default: 1.0}
+      refine_by:
+        description: factor each knob is multiplied by in its refined variant
+        type: object
+        minProperties: 1
+        additionalProperties: {$ref: "#/$defs/positive"}
+        default: {particle_scale: 0.8, dt_safety: 0.5, stiffness_reduction: 0.3, lift_speed_factor: 0.3}
+
   bending_test:
     description: compressed-mat three-point bending verification (keys documented in docs/bending.md)
     type: object

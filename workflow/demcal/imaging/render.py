@@ -11,7 +11,7 @@ Image geometry (deterministic, from the particles and pixel_size_m only):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -99,8 +99,9 @@ class FrontViewsResult:
     angle_left_deg: float
     angle_right_deg: float
     spread_deg: float  # sample std of all flank angles (2 per view)
-    azimuths_deg: tuple[float, ...]
+    azimuths_deg: tuple[float, ...]  # the views measured (skipped ones left out)
     views: list[ImageAngleResult]
+    skipped: list = field(default_factory=list)  # why a view could not be measured
 
     def to_dict(self) -> dict:
         return {
@@ -109,6 +110,7 @@ class FrontViewsResult:
             "angle_right_deg": self.angle_right_deg,
             "spread_deg": self.spread_deg,
             "azimuths_deg": list(self.azimuths_deg),
+            "skipped": list(self.skipped),
             "views": [{"azimuth_deg": a, **v.to_dict()} for a, v in zip(self.azimuths_deg, self.views)],
         }
 
@@ -126,21 +128,28 @@ def measure_front_views(
     Returns the result and the rendered images (to annotate / save). The default azimuths
     match the 4 diameters of :func:`demcal.measure.pile_geometry.geometric_angle`.
     """
-    views, images = [], []
+    views, images, used, skipped = [], [], [], []
     for az in azimuths_deg:
         img = render_front_view(particles, pixel_size_m=pixel_size_m, azimuth_deg=az, margin_m=margin_m)
         try:
             views.append(measure_image_angle(img, floor_row=front_view_floor_row(img), pixel_size_m=pixel_size_m, **measure_kw))
         except UserError as exc:
-            raise UserError(f"rendered front view at azimuth {az:g} deg: {exc}") from None
+            # as in the geometric measurement: one ragged view is reported, not fatal
+            skipped.append(f"rendered front view at azimuth {az:g} deg: {exc}")
+            continue
         images.append(img)
+        used.append(float(az))
+    if len(views) * 2 < len(azimuths_deg):
+        raise UserError(f"image angle: only {len(views)} of {len(azimuths_deg)} front views could be "
+                        "measured; " + "; ".join(skipped))
     flanks = np.array([a for v in views for a in (v.angle_left_deg, v.angle_right_deg)])
     result = FrontViewsResult(
         angle_deg=float(np.mean([v.angle_deg for v in views])),
         angle_left_deg=float(np.mean([v.angle_left_deg for v in views])),
         angle_right_deg=float(np.mean([v.angle_right_deg for v in views])),
         spread_deg=float(flanks.std(ddof=1)) if flanks.size > 1 else 0.0,
-        azimuths_deg=tuple(float(a) for a in azimuths_deg),
+        azimuths_deg=tuple(used),
         views=views,
+        skipped=skipped,
     )
     return result, images

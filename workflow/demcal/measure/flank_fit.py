@@ -23,6 +23,9 @@ from demcal.errors import UserError
 DEFAULT_TOE_FRACTION = 0.15
 DEFAULT_CREST_FRACTION = 0.85
 MIN_FIT_POINTS = 3
+# how far past vertical a fitted wall may lean out before it counts as rising outward: a
+# cohesive column's wall scatters a few degrees either side of vertical
+MAX_OVERHANG_DEG = 5.0
 
 
 def check_fractions(toe_fraction: float, crest_fraction: float) -> None:
@@ -39,7 +42,9 @@ class FlankFit:
 
     s is the horizontal distance outward from the apex, h the height above the floor, both in
     the caller's unit (pixels or metres). A pile flank descends outward, so slope < 0 and
-    angle_deg = atan(-slope) > 0.
+    angle_deg = atan(-slope) in (0, 90]. The angle is measured inside the pile from the floor,
+    so it runs on continuously past a vertical wall: a slightly overhanging wall (slope > 0,
+    steep) gives 180 - atan(slope), a little over 90 deg.
     """
 
     angle_deg: float
@@ -107,8 +112,14 @@ def fit_flank(
     ss_res = float(np.sum(perp ** 2))
     ss_tot = float(np.sum((s_fit - sm) ** 2 + (h_fit - hm) ** 2))
     resid = perp
+    angle = math.degrees(math.atan(-slope)) if slope <= 0 else 180.0 - math.degrees(math.atan(slope))
+    if angle > 90.0 + MAX_OVERHANG_DEG:
+        # no pile flank rises outward (a ragged or hollow profile, or the wrong region); an
+        # angle of repose cannot come from it, so refuse it instead of reporting nonsense
+        raise UserError(f"{what}: the fitted line rises outward (slope {slope:+.3g}, {angle:.1f} deg "
+                        "from the floor inside the pile); no descending flank between toe and crest")
     return FlankFit(
-        angle_deg=math.degrees(math.atan(abs(slope))) * (1.0 if slope <= 0 else -1.0),
+        angle_deg=angle,
         slope=float(slope),
         intercept=float(intercept),
         n_points=int(s_fit.size),

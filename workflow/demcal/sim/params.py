@@ -55,6 +55,33 @@ def parse_set_options(items) -> dict:
     return out
 
 
+def with_profile_overrides(cfg: dict, profile: str, items) -> dict:
+    """A copy of cfg whose profile `profile` has the `--profile-set KEY=VALUE` items applied.
+
+    Only keys the profile already has may change (a typo must not pass as a new knob), and the
+    result is validated again, so a value out of range is refused before any simulation.
+    """
+    if not items:
+        return cfg
+    from demcal.config import validate_config
+
+    prof = profile_settings(cfg, profile)
+    for item in items:
+        if "=" not in item:
+            raise UserError(f"--profile-set {item!r}: write KEY=VALUE, e.g. --profile-set dt_safety=0.15")
+        key, value = (t.strip() for t in item.split("=", 1))
+        if key not in prof:
+            raise UserError(f"--profile-set {item!r}: profile {profile!r} has no key {key!r}; "
+                            f"its keys are {sorted(prof)}")
+        try:
+            prof[key] = float(value)
+        except ValueError:
+            raise UserError(f"--profile-set {item!r}: {value!r} is not a number") from None
+    out = copy.deepcopy(cfg)
+    out["profiles"][profile] = prof
+    return validate_config(out, source=f"profile {profile!r} with --profile-set")
+
+
 def _common(cfg, profile, seed, levels):
     prof = profile_settings(cfg, profile)
     s = float(prof.get("particle_scale", 1.0))

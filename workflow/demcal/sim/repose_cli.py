@@ -10,11 +10,13 @@ import time
 from pathlib import Path
 
 from demcal.config import load_config
+from demcal.errors import UserError
 from demcal.results_io import write_json_atomic
-from demcal.sim.params import parse_set_options, repose_params
+from demcal.sim.params import parse_set_options, repose_params, with_profile_overrides
 from demcal.sim.yade_runner import SimulationError, run_script
 
 DEFAULT_VIEWS = (0.0, 45.0, 90.0, 135.0)
+SECTION_DIAMETERS = 3.0  # slab thickness of the cross-section angle, in median particle diameters
 
 
 def add_arguments(p):
@@ -23,6 +25,9 @@ def add_arguments(p):
     p.add_argument("--seed", type=int, required=True)
     p.add_argument("--set", action="append", default=[], metavar="FACTOR=VALUE",
                    help="a factor's level in actual units, e.g. --set X9=0.53 (repeatable)")
+    p.add_argument("--profile-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="change one knob of the profile for this run, e.g. --profile-set dt_safety=0.15 "
+                        "(convergence studies; repeatable)")
     p.add_argument("--out", required=True, help="output folder")
 
 
@@ -34,7 +39,13 @@ def measure_pile(particles_csv: Path, out_png: Path) -> dict:
     from demcal.measure.pile_geometry import geometric_angle
 
     df = load_particles(particles_csv)
-    geo = geometric_angle(df)
+    geo = geometric_angle(df)  # outline of the whole pile per plane: what a camera sees
+    # a 3-diameter slab through each plane: the cross-section, flatter on small ragged piles
+    try:
+        section = geometric_angle(df, depth_m=SECTION_DIAMETERS * 2.0 * float(df["radius"].median()))
+        section_angle, section_detail = section.angle_deg, section.to_dict()
+    except UserError as exc:  # a diagnostic only: it may fail where the outline does not
+        section_angle, section_detail = None, {"error": str(exc)}
     pixel = float(df["radius"].median()) / 5.0
     views, images = measure_front_views(df, pixel_size_m=pixel, azimuths_deg=DEFAULT_VIEWS)
     write_png(out_png, annotate(images[0], views.views[0]))
@@ -43,11 +54,13 @@ def measure_pile(particles_csv: Path, out_png: Path) -> dict:
         "angle_left_deg": geo.angle_left_deg,
         "angle_right_deg": geo.angle_right_deg,
         "angle_spread_deg": geo.spread_deg,
+        "angle_section_deg": section_angle,
         "angle_image_deg": views.angle_deg,
         "angle_image_left_deg": views.angle_left_deg,
         "angle_image_right_deg": views.angle_right_deg,
         "angle_image_spread_deg": views.spread_deg,
         "geometric": geo.to_dict(),
+        "section": section_detail,
         "image": views.to_dict(),
     }
 
@@ -63,7 +76,7 @@ def run_repose(cfg: dict, profile: str, seed: int, levels: dict, out: Path) -> d
     sim = run_script("repose.py", params, out / "yade")
     angles = measure_pile(out / "yade" / "particles.csv", out / "pile.png")
     result = {
-        **{k: v for k, v in angles.items() if k not in ("geometric", "image")},
+        **{k: v for k, v in angles.items() if k not in ("geometric", "section", "image")},
         "n_particles": sim["n_particles"],
         "n_spheres": sim["n_spheres"],
         "simulated_time_s": sim["simulated_time_s"],
@@ -74,14 +87,14 @@ def run_repose(cfg: dict, profile: str, seed: int, levels: dict, out: Path) -> d
         "factor_levels": params["factor_levels"],
         "parameters": params,
         "simulation": sim,
-        "measurement": {"geometric": angles["geometric"], "image": angles["image"]},
+        "measurement": {k: angles[k] for k in ("geometric", "section", "image")},
     }
     write_json_atomic(final, result)
     return result
 
 
 def run(args) -> int:
-    cfg = load_config(args.config)
+    cfg = with_profile_overrides(load_config(args.config), args.profile, args.profile_set)
     levels = parse_set_options(args.set)
     try:
         res = run_repose(cfg, args.profile, args.seed, levels, Path(args.out))

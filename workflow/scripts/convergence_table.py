@@ -1,0 +1,46 @@
+# results/convergence/: per-run rows, the shift table, verdicts, and a figure of mean +- sd.
+import sys; sys.path.insert(0, __import__("os").path.dirname(__file__))  # noqa: E702
+import json
+from pathlib import Path
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+from _log import to_log  # noqa: E402
+from demcal import convergence as conv  # noqa: E402
+from demcal.workflow_tables import load_result  # noqa: E402
+
+smk = snakemake  # noqa: F821
+to_log(smk)
+rows = []
+for path in smk.input.results:
+    profile, variant, seed = Path(path).parts[-4:-1]
+    r = load_result(path)
+    assert int(r["seed"]) == int(seed) and r["profile"] == profile, path
+    knobs = smk.params.variants[profile][variant]
+    rows.append({"profile": profile, "variant": variant, "knob_value": next(iter(knobs.values()), float("nan")),
+                 "seed": int(seed), "angle_deg": r[smk.params.measure], "angle_image_deg": r["angle_image_deg"],
+                 "angle_section_deg": r.get("angle_section_deg"), "n_particles": r["n_particles"],
+                 "simulated_time_s": r["simulated_time_s"], "wall_time_s": r["wall_time_s"]})
+runs = pd.DataFrame(rows)
+runs.to_csv(smk.output.runs, index=False)
+table = conv.convergence_table(runs, smk.params.tolerance)
+verdicts = conv.profile_verdicts(table)
+table.to_csv(smk.output.table, index=False)
+Path(smk.output.markdown).write_text(conv.to_markdown(table, verdicts, smk.params.tolerance))
+Path(smk.output.summary).write_text(json.dumps(
+    {"measure": smk.params.measure, "tolerance_deg": smk.params.tolerance, "verdicts": verdicts,
+     "rows": table.to_dict(orient="records")}, indent=2))
+
+fig, ax = plt.subplots(figsize=(7, 4))
+labels = [f"{r.profile}\n{r.variant}" for r in table.itertuples()]
+ax.errorbar(range(len(table)), table.mean_angle_deg, yerr=table.sd_angle_deg, fmt="o", capsize=4)
+for i, r in enumerate(table.itertuples()):
+    pts = runs[(runs.profile == r.profile) & (runs.variant == r.variant)].angle_deg
+    ax.plot([i] * len(pts), pts, "x", color="0.5")
+ax.set_xticks(range(len(table)), labels, fontsize=8)
+ax.set_ylabel(f"angle of repose, {smk.params.measure} (deg)")
+ax.set_title(f"one knob refined at a time; mean +- sd over {len(set(runs.seed))} seeds (x: runs)")
+fig.tight_layout()
+fig.savefig(smk.output.figure, dpi=120)
