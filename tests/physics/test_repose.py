@@ -61,7 +61,7 @@ def test_mean_angle_rises_from_low_to_high_level(factor_runs, fid):
 
 
 def test_geometric_and_image_angles_agree_within_2_deg(factor_runs):
-    """Per run, and for the mean of each factor level (the figure the calibration uses)."""
+    """Per run: the outline from exact geometry vs the same views through pixels and OpenCV."""
     diffs = {case[:4]: r["angle_deg"] - r["angle_image_deg"] for case, r in factor_runs.items()}
     print("geometric - image angle per run (deg):", {k: round(v, 2) for k, v in diffs.items()})
     for case, d in diffs.items():
