@@ -14,7 +14,7 @@ Why a per-interaction updater: `Ip2_FrictMat_FrictMat_MindlinPhys` takes `en`, `
 scalars are set so that the most common pair (`default_pair`, RRS-RRS in the paper's mix) is exact
 from the first step; every interaction of a body whose material is not in that pair (RHB clump
 members, steel walls) is overwritten by `PairUpdater` every `pair_update_period` steps. Only the
-interactions of those bodies are visited, so the cost stays small (see benchmarks/).
+new interactions of those bodies are written, so the cost stays small (see benchmarks/).
 """
 from __future__ import annotations
 
@@ -166,13 +166,20 @@ def contact_radii(interaction, bodies):
 
 
 class PairUpdater:
-    """Overwrites per-pair properties on interactions of the watched bodies every N steps."""
+    """Sets per-pair properties on the new interactions of the watched bodies every N steps.
+
+    Only interactions made real since the previous pass are touched: YADE's Ip2 sets these fields
+    once, when a contact's phys is created, and the Mindlin law only reads them, so an interaction
+    updated once stays right until it is erased (a re-formed contact is a new phys with a new
+    `iterMadeReal`). Reading one attribute per old contact instead of comparing every field keeps
+    the Python cost of a pass small (benchmarks/repose_throughput.py prints its share)."""
 
     def __init__(self, model: ContactModel, body_ids):
         self.model = model
         self.body_ids = list(body_ids)
         self.cache = {}
         self.by_ids = {}
+        self.last_pass = -1   # O.iter of the previous pass; -1: visit every interaction
 
     def engine(self):
         import __main__
@@ -182,14 +189,23 @@ class PairUpdater:
         return PyRunner(command="_demcal_pair_update()", iterPeriod=self.model.update_period,
                         initRun=True, label="demcalPairUpdater")
 
+    def reset(self):
+        """Visit every interaction at the next pass: call after O.loadTmp() or
+        O.interactions.clear(), when iteration numbers repeat and contacts are re-created."""
+        self.last_pass = -1
+
     def apply(self):
         from yade import O
+        now = O.iter
+        if now < self.last_pass:   # the clock went back (a state was reloaded): start afresh
+            self.last_pass = -1
+        since = self.last_pass
         bodies = O.bodies
         names = self.model.material_names
         by_ids = self.by_ids
         for bid in self.body_ids:
-            for i in O.interactions.withBody(bid):
-                if not i.isReal:
+            for i in O.interactions.withBody(bid):   # real interactions only
+                if i.iterMadeReal <= since:          # updated by an earlier pass
                     continue
                 key = (i.id1, i.id2)
                 attrs = by_ids.get(key)
@@ -206,5 +222,5 @@ class PairUpdater:
                     by_ids[key] = attrs
                 phys = i.phys
                 for k, v in attrs:
-                    if getattr(phys, k) != v:   # reading is cheaper than writing through boost
-                        setattr(phys, k, v)
+                    setattr(phys, k, v)
+        self.last_pass = now
