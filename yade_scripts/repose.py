@@ -8,7 +8,8 @@ profile by the venv (`demcal.sim.params`); nothing physical is set here. Phases:
   2. settle: gravity packs them until the kinetic-energy ratio falls below the rest threshold
   3. lift: the cylinder rises at the lift speed until its lower rim clears the pile
   4. rest: run until the pile is at rest (kinetic-energy criterion), capped in simulated time
-Writes OUTDIR/particles.csv (final state), OUTDIR/result.json (run facts), OUTDIR/log.txt.
+Writes OUTDIR/particles.csv (final state), OUTDIR/result.json (run facts), OUTDIR/log.txt;
+with numerics.benchmark_steps also throughput.json and timed_state.json (the settled packing timed).
 The angle itself is measured in the venv from particles.csv (geometry and rendered image).
 A run that diverges, leaves the domain or never comes to rest exits 3 and writes no result.json.
 """
@@ -96,6 +97,14 @@ def run(params, outdir, log):
                      float(num["settle_max_time"]), min_time=float(num.get("settle_min_time", 0.05)))
     if "benchmark_steps" in num:   # benchmarks/repose_throughput.py: time engine variants here
         from demcal_yade.throughput import measure
+        from demcal_yade.timed_state import write_timed_state
+        # the state every variant starts from, for the LIGGGHTS comparison (benchmarks/)
+        write_timed_state(os.path.join(outdir, "timed_state.json"), params, names, {
+            "floor_z_m": 0.0, "wall_material": rp.get("wall_material", "steel"),
+            "cylinder": {"radius_m": radius, "bottom_z_m": 0.0, "height_m": cyl_height,
+                         "segments": int(rp.get("cylinder_segments", 24)), "lifted": False,
+                         "vel_m_s": [float(c) for c in O.bodies[cylinder[0]].state.vel]},
+        }, int(num["benchmark_steps"]))
         write_json_atomic(os.path.join(outdir, "throughput.json"),
                           measure(model, list(O.engines), int(num["benchmark_steps"]), (0, 0, -g)))
         log("throughput measured")
