@@ -203,10 +203,10 @@ class PairUpdater:
         bodies = O.bodies
         names = self.model.material_names
         by_ids = self.by_ids
+        with_body = O.interactions.withBody          # real interactions only
         for bid in self.body_ids:
-            for i in O.interactions.withBody(bid):   # real interactions only
-                if i.iterMadeReal <= since:          # updated by an earlier pass
-                    continue
+            # the filter is all most passes do: a comprehension keeps it out of the loop body
+            for i in [i for i in with_body(bid) if i.iterMadeReal > since]:
                 key = (i.id1, i.id2)
                 attrs = by_ids.get(key)
                 if attrs is None:
