@@ -44,7 +44,7 @@ rule conv_run:
     log:
         "logs/convergence/{cprofile}/{variant}/{seed}.log",
     benchmark:
-        "benchmarks/convergence/{cprofile}/{variant}/{seed}.tsv"
+        "results/benchmarks/convergence/{cprofile}/{variant}/{seed}.tsv"
     threads: 1
     resources:
         mem_mb=4000,

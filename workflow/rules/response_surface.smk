@@ -36,7 +36,7 @@ rule bbd_run:
     log:
         "logs/bbd/run_{run}.log",
     benchmark:
-        "benchmarks/bbd/run_{run}.tsv"
+        "results/benchmarks/bbd/run_{run}.tsv"
     threads: 1
     resources:
         mem_mb=2000,

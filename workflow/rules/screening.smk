@@ -28,7 +28,7 @@ rule pb_run:
     log:
         "logs/pb/run_{run}.log",
     benchmark:
-        "benchmarks/pb/run_{run}.tsv"
+        "results/benchmarks/pb/run_{run}.tsv"
     threads: 1
     resources:
         mem_mb=2000,

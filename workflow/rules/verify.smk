@@ -14,7 +14,7 @@ rule verify_run:
     log:
         "logs/verify/run_{seed}.log",
     benchmark:
-        "benchmarks/verify/run_{seed}.tsv"
+        "results/benchmarks/verify/run_{seed}.tsv"
     threads: 1
     resources:
         mem_mb=2000,
