@@ -1,5 +1,5 @@
 # demcal: DEM parameter calibration of the reference paper (PB screen -> Box-Behnken -> optimum
-# -> verification), YADE repose runs driven by `demcal repose`.
+# -> verification by repose angle and mat bending), YADE runs driven by `demcal repose` / `demcal bending`.
 #   snakemake -j2                                   the default study (config/config.yaml)
 #   snakemake -j2 --configfile config/tiny.yaml     the CI-sized study
 #   snakemake -j2 reanalysis                        the paper's own tables, no simulation
@@ -17,11 +17,12 @@ include: "workflow/rules/screening.smk"
 include: "workflow/rules/response_surface.smk"
 include: "workflow/rules/optimum.smk"
 include: "workflow/rules/verify.smk"
+include: "workflow/rules/bending.smk"
 include: "workflow/rules/reanalysis.smk"
 include: "workflow/rules/report.smk"
 
 
-localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, piles, study_summary, reanalysis
+localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, bending_summary, piles, study_summary, reanalysis
 
 
 rule all:
@@ -38,4 +39,5 @@ rule all:
         "results/verify/piles.png",
         "results/summary.html",
         "results/reanalysis/pb_significance.csv",
+        BENDING_TARGETS,
 

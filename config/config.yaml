@@ -178,6 +178,9 @@ optimisation:
 
 verification:
   seeds: [3001, 3002, 3003, 3004, 3005]
+  bending:                        # the mat bending test (bending_test) at the optimum, one run per seed
+    enabled: true
+    seeds: [1, 2, 3, 4, 5]        # the paper gives one simulated strength; 5 seeds show the spread
 
 reanalysis:                       # `snakemake reanalysis`: the paper's own tables, no simulation
   pb_runs: tests/data/paper/table2_pb_runs.csv

@@ -19,3 +19,6 @@ response_surface:
   drop: null
 verification:
   seeds: [3001, 3002]
+  bending:
+    enabled: true
+    seeds: [1, 2]                 # seed 1 is the one the bond rule's force_factor was fitted on

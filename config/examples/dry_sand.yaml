@@ -66,5 +66,6 @@ optimisation:
 
 verification:
   seeds: [3001, 3002, 3003]
+  bending: {enabled: false}      # a dry, non-cohesive sand forms no compressed mat to bend
 
 paper: {}                        # no published study to compare with

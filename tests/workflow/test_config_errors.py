@@ -72,6 +72,10 @@ CASES = {
     "undefined_profile": (_set("profile", "huge"), "profile"),
     "negative_seed": (_set("verification.seeds", [-1, 2]), "seeds"),
     "factor_on_unknown_pair": (_set("factors.X1.pair", "RHB-glass"), "factors.X1.pair"),
+    "bending_negative_measured_peak": (_set("bending_test.measured_strength_Pa", -51009.0),
+                                       "['bending_test']['measured_strength_Pa']"),
+    "bending_empty_seed_list": (_set("verification.bending.seeds", []), "['verification']['bending']['seeds']"),
+    "bending_without_mat_profile": (_set("bending_profiles", {"paper": {}}), "verification.bending.enabled"),
 }
 
 
@@ -110,3 +114,16 @@ def test_extends_chain_and_screening_checkpoint(tmp_path):
     stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]  # the table only
     assert re.search(r"pb_run\s+8\b", stats) and re.search(r"verify_run\s+2\b", stats), stats
     assert "bbd_run" not in stats  # unknown until the screening checkpoint has run
+
+
+@pytest.mark.parametrize("cfgfile, n_bending", [("config/tiny.yaml", 2), ("config/examples/dry_sand.yaml", 0)])
+def test_bending_jobs_follow_the_switch(tmp_path, cfgfile, n_bending):
+    """tiny bends two mats at the optimum; the dry sand forms no mat, so its DAG has no bending job."""
+    res = subprocess.run([str(SNAKEMAKE), "-n", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+                          "--configfile", str(ROOT / cfgfile)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]
+    if n_bending:
+        assert re.search(rf"bending_run\s+{n_bending}\b", stats) and re.search(r"bending_summary\s+1\b", stats), stats
+    else:
+        assert "bending" not in stats, stats

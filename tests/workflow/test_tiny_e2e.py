@@ -1,7 +1,7 @@
 """End to end: config/tiny.yaml through the whole DAG on real YADE, then the report, then a
 rerun that must do nothing.
 
-Slow (real simulations, ~25 runs of 40-150 s on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
+Slow (real simulations: 24 repose runs of 40-150 s and 2 bending runs of ~35 s, on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
 (resuming whatever is missing there) instead of a fresh temporary folder.
 """
 from __future__ import annotations
@@ -50,7 +50,8 @@ EXPECTED = [
     "bbd/table7_anova_reduced.md", "bbd/bbd_reduced_predicted_vs_actual.png", "bbd/piles.png",
     "optimum/optimum.json", "optimum/optimum_solutions.csv", "optimum/solutions.csv", "optimum/solutions.md",
     "optimum/set_args.txt", "verify/summary.json", "verify/verification.png", "verify/runs.csv",
-    "verify/piles.png", "summary.html", "summary.md", "comparison_with_paper.csv", "report.html",
+    "verify/piles.png", "bending/summary.json", "bending/runs.csv", "bending/curves.png", "bending/mats.png",
+    "summary.html", "summary.md", "comparison_with_paper.csv", "report.html",
 ]
 
 
@@ -101,9 +102,34 @@ def test_verify_summary_agrees_with_runs(workdir):
             assert math.isclose(res["factor_levels"][k], v, rel_tol=1e-8)
 
 
+def test_bending_summary_agrees_with_runs(workdir):
+    r = workdir / "results"
+    s = json.loads((r / "bending" / "summary.json").read_text())
+    opt = json.loads((r / "optimum" / "optimum.json").read_text())
+    assert s["seeds"] == [1, 2] and s["n_repeats"] == 2 and s["profile"] == "tiny"
+    peaks = []
+    for seed, row in zip(s["seeds"], s["runs"]):
+        res = json.loads((r / "bending" / "runs" / str(seed) / "result.json").read_text())
+        assert res["seed"] == seed == row["seed"]
+        assert row["bending_strength_Pa"] == res["bending_strength_Pa"]
+        for k, v in opt["calibrated"].items():  # made at the same optimum as the repose verification
+            assert math.isclose(res["factor_levels"][k], v, rel_tol=1e-8)
+        peaks.append(res["bending_strength_Pa"])
+    assert s["strengths_Pa"] == peaks
+    assert math.isclose(s["mean_strength_Pa"], sum(peaks) / 2, rel_tol=1e-12)
+    assert math.isclose(s["sd_strength_Pa"], pd.Series(peaks).std(ddof=1), rel_tol=1e-9)
+    assert s["measured_strength_Pa"] == 51009.0 and s["paper_simulated_strength_Pa"] == 50300.0
+    assert math.isclose(s["relative_error_percent"], 100 * abs(s["mean_strength_Pa"] - 51009.0) / 51009.0,
+                        rel_tol=1e-9)
+    assert s["r2_mean_curve"] is None and "measured_curve_csv" in s["r2_reason"]  # tiny has no measured curve
+    assert (r / "bending" / "curves.png").stat().st_size > 10_000
+    assert "Bending verification (2 seeds)" in (r / "summary.md").read_text()
+
+
 def test_report_renders(workdir):
     html = (workdir / "results" / "report.html").read_text(errors="replace")
     assert len(html) > 100_000 and "Study summary" in html
+    assert "curves.png" in html and "mats.png" in html  # the bending figures are in the report
 
 
 def test_rerun_does_nothing(workdir):

@@ -31,7 +31,8 @@ class Comparison:
         return asdict(self)
 
 
-def _clean(d, s):
+def clean_curve(d, s):
+    """Finite points sorted by displacement, repeated displacements merged (mean stress)."""
     d = np.asarray(d, dtype=float)
     s = np.asarray(s, dtype=float)
     ok = np.isfinite(d) & np.isfinite(s)
@@ -58,8 +59,8 @@ def common_grid(d_sim, d_meas, n=200):
 
 
 def r2_on_grid(d_sim, s_sim, d_meas, s_meas, n=200):
-    ds, ss = _clean(d_sim, s_sim)
-    dm, sm = _clean(d_meas, s_meas)
+    ds, ss = clean_curve(d_sim, s_sim)
+    dm, sm = clean_curve(d_meas, s_meas)
     x = common_grid(ds, dm, n)
     y_sim = np.interp(x, ds, ss)
     y_meas = np.interp(x, dm, sm)

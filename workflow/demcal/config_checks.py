@@ -129,3 +129,18 @@ def check_stages(cfg: dict, source="config"):
         fail("optimisation.target_deg", "the measured angle of repose to calibrate to is missing")
     if not (cfg.get("verification", {}).get("seeds", [1])):
         fail("verification.seeds", "give at least one seed")
+    check_bending(cfg, source)
+
+
+def check_bending(cfg: dict, source="config"):
+    """verification.bending.enabled needs the mat test and the mat settings of the profile."""
+    if not cfg.get("verification", {}).get("bending", {}).get("enabled", False):
+        return
+    where = "verification.bending.enabled"
+    if not cfg.get("bending_test"):
+        raise UserError(f"{source}: {where}: the bending verification needs a bending_test section "
+                        f"(see config/config.yaml), or set it to false")
+    prof = cfg.get("profile")
+    if prof not in (cfg.get("bending_profiles") or {}):
+        raise UserError(f"{source}: {where}: profile {prof!r} has no bending_profiles entry "
+                        f"(have {sorted(cfg.get('bending_profiles') or {})}), or set it to false")

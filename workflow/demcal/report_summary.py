@@ -21,6 +21,44 @@ WHY_DIFFERENT = (
     "hence the calibrated parameters are our own.")
 
 
+PAPER_BENDING = (
+    "The paper's simulated {paper:,.0f} Pa comes from its EDEM model at the optimum (it prints neither "
+    "its mould, its bending rig nor how the pressed mat holds together); ours bonds the held contacts "
+    "of a smaller specimen mould (JCFpm bonds, docs/bending.md).")
+WHY_BENDING_FITTED = (
+    "Bending: at 'tiny' this is not an independent verification: the bond rule's force_factor "
+    "(bending_test.bonds) was fitted so that the tiny profile, seed 1, at the baseline parameters gives "
+    "about the measured {measured:,.0f} Pa, so agreement there is by construction; what this check "
+    "shows is how far the calibrated optimum (other surface energies and rolling friction, hence another packing and other bond strengths) and "
+    "the seed scatter (the SD; a tiny mat is 2-3 particles thick) move the strength away from it.")
+WHY_BENDING_UNFITTED = (
+    "Bending: the bond rule's force_factor was fitted at the 'tiny' profile only (seed 1 at the "
+    "baseline gives about the measured {measured:,.0f} Pa); at '{profile}' it is not recalibrated, so "
+    "the error here measures how the fitted bond rule carries over to this profile, together with "
+    "the optimum and the seed scatter.")
+
+
+def why_bending(b: dict, profile: str) -> str:
+    """Why our bending strength differs from the measurement and from the paper's simulation."""
+    text = (WHY_BENDING_FITTED if profile == "tiny" else WHY_BENDING_UNFITTED).format(
+        measured=b.get("measured_strength_Pa") or float("nan"), profile=profile)
+    if b.get("paper_simulated_strength_Pa") is not None:
+        text += " " + PAPER_BENDING.format(paper=b["paper_simulated_strength_Pa"])
+    return text
+
+
+def _bending_rows(add, b, pver):
+    def r(x, nd=0):
+        return None if x is None else round(x, nd)
+    add("bending measured strength (Pa)", r(b["measured_strength_Pa"]), pver.get("measured_bending_strength_Pa", ""))
+    add("bending strength mean (Pa)", r(b["mean_strength_Pa"]), pver.get("simulated_bending_strength_Pa", ""),
+        f"{b['n_repeats']} seeds at the optimum, profile {b['profile']}")
+    add("bending strength SD (Pa)", r(b["sd_strength_Pa"]), "")
+    add("bending relative error (%)", r(b["relative_error_percent"], 2), pver.get("bending_relative_error_percent", ""))
+    add("bending curve R2 (mean curve)", r(b["r2_mean_curve"], 4), pver.get("bending_curve_fit_R2", ""),
+        b["r2_reason"] or "")
+
+
 def _load(p):
     return json.loads(Path(p).read_text())
 
@@ -37,7 +75,7 @@ def _anova_rows(add, ours_csv, paper_csv, label):
 
 
 def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened_config,
-          anova_full=None, anova_reduced=None) -> dict:
+          anova_full=None, anova_reduced=None, bending=None) -> dict:
     pb = pd.read_csv(pb_sig)
     mod = _load(models)
     opt = _load(optimum)
@@ -78,9 +116,14 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
     add("verification SD (deg)", None if ver["simulated_sd_deg"] is None else round(ver["simulated_sd_deg"], 3), "")
     add("verification relative error (%)", round(ver["relative_error_percent"], 2),
         pver.get("repose_relative_error_percent", ""))
+    bend = _load(bending) if bending else None
+    if bend:
+        _bending_rows(add, bend, pver)
     comp = pd.DataFrame(rows)
     why = WHY_DIFFERENT.format(profile=profile, measure=measure) if paper else \
         "No published numbers given (config paper.dir): the 'paper' column is empty."
+    if bend:
+        why += " " + why_bending(bend, profile)
     head = {
         "calibrated": opt["calibrated"],
         "predicted_deg": opt["predicted_deg"],
@@ -90,6 +133,7 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
         "R2_adj_reduced": mod["reduced"]["R2_adj"],
         "equation": mod["reduced"]["equation_coded"],
         "verification": ver,
+        "bending": bend,
         "screened_config": screened_config,
     }
     return {"comparison": comp, "why": why, "head": head}
@@ -108,8 +152,25 @@ def render_markdown(s: dict, study_name: str) -> str:
              f"Verification ({v['n_repeats']} seeds): {v['simulated_mean_deg']:.2f} deg"
              + (f" +- {v['simulated_sd_deg']:.2f}" if v["simulated_sd_deg"] is not None else "")
              + f" vs target {v['target_deg']:.2f} deg: relative error {v['relative_error_percent']:.2f} %.",
+             "", bending_sentence(h["bending"]),
              "", to_markdown(s["comparison"], "This study next to the paper's published numbers"), "", s["why"], ""]
     return "\n".join(lines)
+
+
+def bending_sentence(b: dict | None) -> str:
+    """One line on the bending verification (or why there is none)."""
+    if not b:
+        return "Bending verification: off (verification.bending.enabled is false)."
+    sd = f" +- {b['sd_strength_Pa']:,.0f}" if b["sd_strength_Pa"] is not None else ""
+    text = f"Bending verification ({b['n_repeats']} seeds): strength {b['mean_strength_Pa']:,.0f}{sd} Pa"
+    if b["measured_strength_Pa"] is not None:
+        text += (f" vs measured {b['measured_strength_Pa']:,.0f} Pa: relative error "
+                 f"{b['relative_error_percent']:.2f} %")
+    if b["paper_simulated_strength_Pa"] is not None:
+        text += f" (the paper simulated {b['paper_simulated_strength_Pa']:,.0f} Pa)"
+    text += "; curve R2 " + (f"{b['r2_mean_curve']:.3f}" if b["r2_mean_curve"] is not None
+                             else f"not computed: {b['r2_reason']}")
+    return text + "."
 
 
 def render_html(s: dict, study_name: str) -> str:
@@ -129,5 +190,6 @@ td,th{{border:1px solid #ccc;padding:2px 8px;text-align:left}}</style></head><bo
 <code>{e(h['equation'])}</code></p>
 <h2>Verification</h2><p>{v['n_repeats']} seeds: {v['simulated_mean_deg']:.2f}{sd} deg against the measured
 {v['target_deg']:.2f} deg: relative error <b>{v['relative_error_percent']:.2f} %</b>.</p>
+<h2>Bending verification</h2><p>{e(bending_sentence(h.get("bending")))}</p>
 <h2>Side by side with the paper</h2>{comp}
 <p>{e(s['why'])}</p></body></html>"""

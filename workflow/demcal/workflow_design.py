@@ -127,6 +127,18 @@ def physics_hash(cfg, profile: str) -> str:
     return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+# Keys of bending_test that only the comparison reads: a new measurement reruns the summary, not the mats.
+BENDING_COMPARISON_KEYS = ("measured_strength_Pa", "paper_simulated_strength_Pa", "paper_r2", "measured_curve_csv")
+
+
+def bending_physics_hash(cfg, profile: str) -> str:
+    """physics_hash plus the mat test and its profile: the rerun trigger of `bending_run`."""
+    bt = {k: v for k, v in (cfg.get("bending_test") or {}).items() if k not in BENDING_COMPARISON_KEYS}
+    sub = {"repose": physics_hash(cfg, profile), "bending_test": bt,
+           "bending_profile": (cfg.get("bending_profiles") or {}).get(profile)}
+    return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
 def write_if_changed(path: Path, text: str) -> Path:
     """Keep the mtime of an unchanged file, so Snakemake does not see a new input."""
     path = Path(path)

@@ -105,3 +105,13 @@ def sim_resources(attempt):
 def path_from_root(p):
     p = Path(p)
     return str(p if p.is_absolute() or p.exists() else ROOT / p)
+
+
+# Bending verification (workflow/rules/bending.smk): switched by verification.bending.enabled.
+BENDING_ON = bool(config["verification"]["bending"]["enabled"])
+BENDING_SEEDS = [int(s) for s in config["verification"]["bending"]["seeds"]] if BENDING_ON else []
+BENDING_PHYSICS = wd.bending_physics_hash(config, PROFILE) if BENDING_ON else None
+_curve = config.get("bending_test", {}).get("measured_curve_csv") if BENDING_ON else None
+MEASURED_CURVE = path_from_root(_curve) if _curve else None
+BENDING_TARGETS = ["results/bending/summary.json", "results/bending/curves.png",
+                   "results/bending/mats.png"] if BENDING_ON else []

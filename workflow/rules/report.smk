@@ -1,5 +1,5 @@
-# Study summary for the report: calibrated parameters, fit quality, verification error and the
-# side-by-side with the paper's published numbers.
+# Study summary for the report: calibrated parameters, fit quality, verification errors (repose;
+# bending when verification.bending.enabled) and the side-by-side with the paper's published numbers.
 
 
 rule study_summary:
@@ -12,6 +12,7 @@ rule study_summary:
         verify="results/verify/summary.json",
         pb_runs="results/pb/runs_detail.csv",
         bbd_runs="results/bbd/runs_detail.csv",
+        **({"bending": "results/bending/summary.json"} if BENDING_ON else {}),
     output:
         html=report("results/summary.html", caption="../report/summary.rst", category="1. Study summary"),
         comparison="results/comparison_with_paper.csv",

@@ -178,7 +178,17 @@ properties:
       hold_time: {type: number, minimum: 0}
       span: {$ref: "#/$defs/positive"}
       loading_speed: {$ref: "#/$defs/positive"}
-      measured_strength_Pa: {$ref: "#/$defs/positive"}
+      measured_strength_Pa:
+        description: measured bending strength (Pa) the verification compares with; null = none
+        anyOf: [{$ref: "#/$defs/positive"}, {type: "null"}]
+      paper_simulated_strength_Pa:
+        description: the paper's simulated strength, shown next to ours; null = none
+        anyOf: [{$ref: "#/$defs/positive"}, {type: "null"}]
+      paper_r2: {anyOf: [{type: number, maximum: 1}, {type: "null"}]}
+      measured_curve_csv:
+        description: CSV (displacement_m, stress_Pa) of a measured curve for R2; null = peak only
+        type: [string, "null"]
+        default: null
       bonds: {type: object}
   bending_profiles:
     description: per-profile numerics of the bending sequence (docs/bending.md)
@@ -251,6 +261,21 @@ properties:
         uniqueItems: true
         items: {$ref: "#/$defs/seed"}
         default: [3001, 3002, 3003, 3004, 3005]
+      bending:
+        description: >
+          the compressed-mat bending verification at the optimum (workflow/rules/bending.smk); it needs
+          the bending_test section and bending_profiles.<profile>, and a cohesive material that forms a mat
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: false}
+          seeds:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {$ref: "#/$defs/seed"}
+            default: [1, 2, 3]
 
   reanalysis:
     type: object

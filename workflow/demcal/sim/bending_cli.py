@@ -73,8 +73,8 @@ def run_bending(cfg: dict, profile: str, seed: int, levels: dict, out: Path,
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     final = out / "result.json"
-    if final.exists():
-        final.unlink()  # a failed rerun must not leave the old result looking current
+    for name in ("result.json", "bending.csv", "compression.csv", "mat.png"):
+        (out / name).unlink(missing_ok=True)  # a failed rerun must not leave the old run's files looking current
     if bond_factor is not None:
         cfg = copy.deepcopy(cfg)
         cfg["bending_test"]["bonds"]["bond_factor"] = float(bond_factor)
@@ -92,8 +92,8 @@ def run_bending(cfg: dict, profile: str, seed: int, levels: dict, out: Path,
     curve_path = measured_curve or bt.get("measured_curve_csv")
     if curve_path:
         cp = Path(curve_path)
-        if not cp.is_absolute():
-            cp = ROOT / cp
+        if not cp.is_absolute() and not cp.exists():
+            cp = ROOT / cp  # relative: to the working directory, else to the repository (as the workflow)
         ds, ss = read_curve(out / "bending.csv")
         dm, sm = read_curve(cp)
         comparison["curve"] = compare_curves(ds, ss, dm, sm).to_dict()

@@ -1,0 +1,54 @@
+# Bending verification (paper's second check): `demcal bending` at the calibrated optimum (the same
+# set_args.txt as verify_run) for each of verification.bending.seeds, then one summary.
+# Off (no jobs) when verification.bending.enabled is false, e.g. for a sand that forms no mat.
+# The measured curve is read by the summary only: adding or changing it reruns no simulation.
+
+
+rule bending_run:
+    input:
+        yade=YADE_SOURCES,
+        sets="results/optimum/set_args.txt",
+    output:
+        result="results/bending/runs/{seed}/result.json",
+        curve="results/bending/runs/{seed}/bending.csv",
+        mat="results/bending/runs/{seed}/mat.png",
+    params:
+        physics=BENDING_PHYSICS,
+        profile=PROFILE,
+    log:
+        "logs/bending/run_{seed}.log",
+    benchmark:
+        "benchmarks/bending/run_{seed}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    shell:
+        "OMP_NUM_THREADS=1 {DEMCAL} bending --config {STUDY_CONFIG} --profile {params.profile} "
+        "--seed {wildcards.seed} $(cat {input.sets}) "
+        "--out results/bending/runs/{wildcards.seed} > {log} 2>&1"
+
+
+rule bending_summary:
+    input:
+        unpack(lambda wc: {"measured_curve": MEASURED_CURVE} if MEASURED_CURVE else {}),
+        optimum="results/optimum/optimum.json",
+        results=expand("results/bending/runs/{seed}/result.json", seed=BENDING_SEEDS),
+        curves=expand("results/bending/runs/{seed}/bending.csv", seed=BENDING_SEEDS),
+        mats=expand("results/bending/runs/{seed}/mat.png", seed=BENDING_SEEDS),
+    output:
+        summary="results/bending/summary.json",
+        runs="results/bending/runs.csv",
+        curves=report("results/bending/curves.png", caption="../report/bending_curves.rst",
+                      category="5. Verification", subcategory="bending"),
+        mats=report("results/bending/mats.png", caption="../report/bending_mats.rst",
+                    category="5. Verification", subcategory="bending"),
+    params:
+        seeds=BENDING_SEEDS,
+        profile=PROFILE,
+        measured_peak=config["bending_test"].get("measured_strength_Pa") if BENDING_ON else None,
+        paper_simulated=config["bending_test"].get("paper_simulated_strength_Pa") if BENDING_ON else None,
+    log:
+        "logs/bending/summary.log",
+    script:
+        "../scripts/bending_summary.py"
