@@ -48,8 +48,8 @@ def why_bending(b: dict, profile: str) -> str:
 
 
 def _bending_rows(add, b, pver):
-    def r(x, nd=0):
-        return None if x is None else round(x, nd)
+    def r(x, nd=0):  # a blank cell, not "None", where there is no number (one seed, no curve)
+        return "" if x is None else round(x, nd)
     add("bending measured strength (Pa)", r(b["measured_strength_Pa"]), pver.get("measured_bending_strength_Pa", ""))
     add("bending strength mean (Pa)", r(b["mean_strength_Pa"]), pver.get("simulated_bending_strength_Pa", ""),
         f"{b['n_repeats']} seeds at the optimum, profile {b['profile']}")
