@@ -139,6 +139,11 @@ def bending_physics_hash(cfg, profile: str) -> str:
     return hashlib.sha256(json.dumps(sub, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def text_hash(text: str) -> str:
+    """Short content hash for file names (same text, same name)."""
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
 def write_if_changed(path: Path, text: str) -> Path:
     """Keep the mtime of an unchanged file, so Snakemake does not see a new input."""
     path = Path(path)

@@ -41,10 +41,13 @@ REPOSE_SCRIPT = str(ROOT / "yade_scripts" / "repose.py")
 YADE_SOURCES = sorted(str(p) for p in (ROOT / "yade_scripts").rglob("*.py"))
 
 # The effective config (defaults filled, `extends` resolved) that every `demcal repose` reads.
-# Rewritten only when it changes; it is not a rule input (the physics hash in params is the
-# rerun trigger), so a new target or drop list does not rerun a single simulation.
+# Content-addressed (its hash is in the name), so another snakemake call in this folder with
+# another config (even a dry run) writes its own file and never changes what running or queued
+# jobs read. Not a rule input (the physics hash in params is the rerun trigger), so a new target
+# or drop list does not rerun a single simulation.
+_study_yaml = yaml.safe_dump(config, sort_keys=False)
 STUDY_CONFIG = wd.write_if_changed(
-    Path("results/config/study_config.yaml"), yaml.safe_dump(config, sort_keys=False))
+    Path("results/config") / f"study_config-{wd.text_hash(_study_yaml)}.yaml", _study_yaml)
 
 PB_NAMES = wd.pb_factor_names(config)
 PB_DESIGN = wd.pb_design(config)
