@@ -89,7 +89,7 @@ profiles:
 # seed spread included) leaves that knob converged. Table: results/convergence/table.md.
 convergence:
   profiles: [tiny]
-  seeds: [101, 102, 103]
+  seeds: [101, 102, 103, 104, 105]
   tolerance_deg: 1.0
   refine_by:
     particle_scale: 0.8           # 20 % smaller particles: ~1.95x as many
