@@ -7,7 +7,7 @@ BIN := $(VENV)/bin
 JOBS ?= 2
 CONFIG ?= config/config.yaml
 
-.PHONY: setup yade venv test test-fast reproduce reanalysis report clean
+.PHONY: setup yade venv test test-fast reproduce reanalysis report clean slurm-check
 
 setup: yade venv
 
@@ -43,6 +43,12 @@ reproduce: setup
 
 reanalysis: venv
 	$(BIN)/snakemake -j$(JOBS) --configfile $(CONFIG) reanalysis
+
+# The SLURM proof (root; installs slurm-wlm + munge from Debian): the tiny study locally, then the
+# same study through profiles/slurm on a localhost SLURM, every result compared with the local one.
+slurm-check: setup
+	$(BIN)/snakemake -j$(JOBS) --configfile config/tiny.yaml
+	profiles/slurm/local_slurm.sh config/tiny.yaml
 
 clean:
 	rm -rf results .snakemake

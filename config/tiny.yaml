@@ -14,6 +14,14 @@ screening:
   factors: [X1, X3, X4, X7]
 response_surface:
   factors: [X6, X9, X10]
+  # Table 4's ranges (X9 0.5-1.5, X10 1-3 J/m2) make tiny piles cohesive columns that stand where
+  # the cylinder was: all 14 BBD runs measured 82-90 deg on 2026-12-13 and no setting reached the
+  # 37.36 deg target. The CI study keeps the Table 1 ranges, where tiny piles do slump (X9 0.1 ->
+  # 12 deg, 0.7 -> 51 deg in tests/physics/test_repose.py).
+  ranges:
+    X6:  {low: 0.02, high: 0.06}
+    X9:  {low: 0.1,  high: 0.7}
+    X10: {low: 0.2,  high: 0.8}
   center_points: 2                # 12 edge + 2 centre = 14 runs (2 centres give 1 pure-error df)
   reduction: backward
   drop: null

@@ -166,3 +166,28 @@ def selected_factors(pb_significance_csv, cfg) -> list[str]:
         raise UserError(f"screening: only {len(names)} factor(s) {names} have p < {thr:g}; a Box-Behnken "
                         "design needs 3: raise screening.p_threshold or list response_surface.factors")
     return sorted(names, key=factor_key)
+
+
+def stage_tables(cfg, stage: str, names):
+    """(factor table, design with actual levels) of a stage: what its setup rule writes.
+
+    The setup rules also pass a digest of these tables as a parameter, so that a change of a
+    range, a centre-point count or a seed base rewrites them (Snakemake reruns a job whose
+    parameters changed); without it, a stale design.csv would disagree with the runs.
+    """
+    names = list(names)
+    ft = factor_table(cfg, names, stage)
+    cols = ["factor", "parameter", "pair", "low", "high", "unit"] if stage == "pb" else \
+        ["factor", "parameter", "pair", "low", "center", "high", "unit"]
+    design = pb_design(cfg) if stage == "pb" else bbd_design(cfg, names)
+    act = actual_levels(cfg, design, names, stage)
+    out = design.copy()
+    for n in names:
+        out[f"{n}_actual"] = act[n]
+    return ft[cols], out
+
+
+def stage_digest(cfg, stage: str, names) -> str:
+    ft, design = stage_tables(cfg, stage, names)
+    return text_hash(ft.to_csv(index=False) + design.to_csv(index=False))
+

@@ -15,6 +15,7 @@ rule bbd_setup:
     params:
         stage="bbd",
         names=lambda wc: bbd_names(),
+        tables=lambda wc: wd.stage_digest(config, "bbd", bbd_names()),  # rerun when they change
     log:
         "logs/bbd/setup.log",
     script:

@@ -8,6 +8,7 @@ rule pb_setup:
     params:
         stage="pb",
         names=PB_NAMES,
+        tables=wd.stage_digest(config, "pb", PB_NAMES),  # rerun when they change
     log:
         "logs/pb/setup.log",
     script:
