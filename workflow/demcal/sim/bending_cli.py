@@ -16,17 +16,14 @@ from pathlib import Path
 from demcal.config import load_config
 from demcal.results_io import write_json_atomic
 from demcal.sim.params import bending_params, parse_set_options
+from demcal.sim.run_arguments import add_run_selection
 from demcal.sim.yade_runner import SimulationError, run_script
 
 ROOT = Path(__file__).resolve().parents[3]
 
 
 def add_arguments(p):
-    p.add_argument("--config", default=None, help="study config (default config/config.yaml)")
-    p.add_argument("--profile", required=True, help="fidelity profile: tiny, quick, standard, paper")
-    p.add_argument("--seed", type=int, required=True)
-    p.add_argument("--set", action="append", default=[], metavar="FACTOR=VALUE",
-                   help="a factor's level in actual units, e.g. --set X9=0.53 (repeatable)")
+    add_run_selection(p)
     p.add_argument("--bond-factor", type=float, default=None,
                    help="override bending_test.bonds.bond_factor (bond strength multiplier)")
     p.add_argument("--measured-curve", default=None,

@@ -13,6 +13,7 @@ from demcal.config import load_config
 from demcal.errors import UserError
 from demcal.results_io import write_json_atomic
 from demcal.sim.params import parse_set_options, repose_params, with_profile_overrides
+from demcal.sim.run_arguments import add_run_selection
 from demcal.sim.yade_runner import SimulationError, run_script
 
 DEFAULT_VIEWS = (0.0, 45.0, 90.0, 135.0)
@@ -20,11 +21,7 @@ SECTION_DIAMETERS = 3.0  # slab thickness of the cross-section angle, in median 
 
 
 def add_arguments(p):
-    p.add_argument("--config", default=None, help="study config (default config/config.yaml)")
-    p.add_argument("--profile", required=True, help="fidelity profile: tiny, quick, standard, paper")
-    p.add_argument("--seed", type=int, required=True)
-    p.add_argument("--set", action="append", default=[], metavar="FACTOR=VALUE",
-                   help="a factor's level in actual units, e.g. --set X9=0.53 (repeatable)")
+    add_run_selection(p)
     p.add_argument("--profile-set", action="append", default=[], metavar="KEY=VALUE",
                    help="change one knob of the profile for this run, e.g. --profile-set dt_safety=0.15 "
                         "(convergence studies; repeatable)")
