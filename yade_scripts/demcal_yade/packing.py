@@ -129,12 +129,13 @@ class _Grid:
             self.cells.setdefault(self._key(sph[:3]), []).append(tuple(sph))
 
 
-def fill_cylinder(rng, species, counts, radius, z_min, z_max, max_attempts=2000):
-    """Place counts[material] particles of each species inside the cylinder r < radius,
-    z_min < z < z_max. Raises ValueError when the region is too small for the particles."""
+def _fill(rng, species, counts, random_centre, inside, region, max_attempts):
+    """Random sequential addition shared by the moulds: largest particle first (a random
+    permutation breaks ties evenly), each at a uniformly random position and orientation,
+    redrawn until it lies inside the region and overlaps nothing placed. `random_centre(rng)`
+    draws a position, `inside(world)` checks every member sphere (rows x, y, z, r)."""
     order = [s for s in species for _ in range(counts[s.material])]
     order = [order[i] for i in rng.permutation(len(order))]
-    # largest first fills a box much better; the random permutation above breaks ties evenly
     order.sort(key=lambda s: -s.max_extent())
     r_max_sphere = max(float(s.radius_max if s.kind == "sphere" else s.template[:, 3].max())
                        for s in species)
@@ -143,24 +144,33 @@ def fill_cylinder(rng, species, counts, radius, z_min, z_max, max_attempts=2000)
     for n, sp in enumerate(order):
         body = sp.draw(rng)
         for _ in range(max_attempts):
-            # uniform in the disc (sqrt for area), then check every member sphere fits
-            rho = radius * math.sqrt(rng.uniform())
-            phi = rng.uniform(0, 2 * math.pi)
-            centre = np.array([rho * math.cos(phi), rho * math.sin(phi), rng.uniform(z_min, z_max)])
             world = body.copy()
-            world[:, :3] += centre
-            rr = np.hypot(world[:, 0], world[:, 1]) + world[:, 3]
-            if np.any(rr > radius) or np.any(world[:, 2] - world[:, 3] < z_min) \
-                    or np.any(world[:, 2] + world[:, 3] > z_max):
-                continue
-            if not grid.overlaps(world):
+            world[:, :3] += random_centre(rng)
+            if inside(world) and not grid.overlaps(world):
                 grid.add(world)
                 placed.append(Particle(sp.material, world, is_clump=sp.kind == "clump"))
                 break
         else:
             raise ValueError(f"packing: could not place particle {n + 1} of {len(order)} "
-                             f"({sp.material}) in the region; make the region taller")
+                             f"({sp.material}) in the {region}; make the {region} taller")
     return placed
+
+
+def fill_cylinder(rng, species, counts, radius, z_min, z_max, max_attempts=2000):
+    """Place counts[material] particles of each species inside the cylinder r < radius,
+    z_min < z < z_max. Raises ValueError when the region is too small for the particles."""
+    def random_centre(rng):
+        # uniform in the disc (sqrt for area)
+        rho = radius * math.sqrt(rng.uniform())
+        phi = rng.uniform(0, 2 * math.pi)
+        return np.array([rho * math.cos(phi), rho * math.sin(phi), rng.uniform(z_min, z_max)])
+
+    def inside(world):
+        r = world[:, 3]
+        return not (np.any(np.hypot(world[:, 0], world[:, 1]) + r > radius)
+                    or np.any(world[:, 2] - r < z_min) or np.any(world[:, 2] + r > z_max))
+
+    return _fill(rng, species, counts, random_centre, inside, "region", max_attempts)
 
 
 def fill_cylinder_to_volume(seed, species, counts, radius, z_min, solid_fraction=0.3, max_tries=8):
@@ -181,34 +191,17 @@ def fill_cylinder_to_volume(seed, species, counts, radius, z_min, solid_fraction
 def fill_box(rng, species, counts, half_x, half_y, z_min, z_max, max_attempts=2000):
     """Place counts[material] particles of each species inside the box |x| < half_x,
     |y| < half_y, z_min < z < z_max (a rectangular mould centred on the z axis). Same rules as
-    fill_cylinder: largest first, overlap-free, uniformly random position and orientation.
-    Raises ValueError when the region is too small for the particles."""
-    order = [s for s in species for _ in range(counts[s.material])]
-    order = [order[i] for i in rng.permutation(len(order))]
-    order.sort(key=lambda s: -s.max_extent())
-    r_max_sphere = max(float(s.radius_max if s.kind == "sphere" else s.template[:, 3].max())
-                       for s in species)
-    grid = _Grid(2 * r_max_sphere)
-    placed = []
-    for n, sp in enumerate(order):
-        body = sp.draw(rng)
-        for _ in range(max_attempts):
-            centre = np.array([rng.uniform(-half_x, half_x), rng.uniform(-half_y, half_y),
-                               rng.uniform(z_min, z_max)])
-            world = body.copy()
-            world[:, :3] += centre
-            r = world[:, 3]
-            if np.any(np.abs(world[:, 0]) + r > half_x) or np.any(np.abs(world[:, 1]) + r > half_y) \
-                    or np.any(world[:, 2] - r < z_min) or np.any(world[:, 2] + r > z_max):
-                continue
-            if not grid.overlaps(world):
-                grid.add(world)
-                placed.append(Particle(sp.material, world, is_clump=sp.kind == "clump"))
-                break
-        else:
-            raise ValueError(f"packing: could not place particle {n + 1} of {len(order)} "
-                             f"({sp.material}) in the box; make the box taller")
-    return placed
+    fill_cylinder. Raises ValueError when the region is too small for the particles."""
+    def random_centre(rng):
+        return np.array([rng.uniform(-half_x, half_x), rng.uniform(-half_y, half_y),
+                         rng.uniform(z_min, z_max)])
+
+    def inside(world):
+        r = world[:, 3]
+        return not (np.any(np.abs(world[:, 0]) + r > half_x) or np.any(np.abs(world[:, 1]) + r > half_y)
+                    or np.any(world[:, 2] - r < z_min) or np.any(world[:, 2] + r > z_max))
+
+    return _fill(rng, species, counts, random_centre, inside, "box", max_attempts)
 
 
 def fill_box_to_volume(seed, species, counts, half_x, half_y, z_min, solid_fraction=0.3, max_tries=8):
