@@ -86,16 +86,18 @@ profiles:
 # Convergence study (`snakemake -j2 convergence`, not part of the default target): each knob of a
 # base profile is refined by the factor below (one at a time), every variant runs the same
 # seeds, and a refinement whose mean-angle shift stays within +-tolerance_deg (95 % interval,
-# seed spread included) leaves that knob converged. Table: results/convergence/table.md.
+# seed spread included) leaves that knob converged. A list of factors is a ladder: every level
+# is also judged against the finest, which says from which value on a knob is converged.
+# Table: results/convergence/table.md (ladders: results/convergence/ladders.csv).
 convergence:
   profiles: [tiny]
   seeds: [101, 102, 103, 104, 105]
   tolerance_deg: 1.0
-  refine_by:
+  refine_by:                      # a factor, or a ladder of factors (coarse to fine)
     particle_scale: 0.8           # 20 % smaller particles: ~1.95x as many
     dt_safety: 0.5                # half the time step
-    stiffness_reduction: 0.3      # particles 3.3x stiffer
-    lift_speed_factor: 0.3        # cylinder lifted 3.3x slower
+    stiffness_reduction: [0.3, 0.1]   # particles 3.3x and 10x stiffer
+    lift_speed_factor: [0.3, 0.1]     # cylinder lifted 3.3x and 10x slower
 
 # Compressed-mat bending verification (paper: pressed at 100 mm/min to 20 kN, held 60 s; bending
 # strength simulated 50,300 Pa vs measured 51,009 Pa, R2 0.976 between the curves). The paper

@@ -30,21 +30,50 @@ BASE = "base"
 KNOB_MINIMUM = {"stiffness_reduction": 1.0}
 
 
+def refinement_factors(knob: str, spec) -> list[float]:
+    """The factors of one knob's refinement ladder, coarse to fine (a number is a ladder of one).
+
+    Each rung multiplies the base value; the rungs must move steadily away from it (strictly
+    monotonic, all on the same side of 1), so that the last rung is the finest one tested.
+    """
+    factors = [spec] if isinstance(spec, (int, float)) else list(spec)
+    where = f"convergence.refine_by.{knob}"
+    if not factors or not all(isinstance(f, (int, float)) and f > 0 for f in factors):
+        raise UserError(f"{where}: give a factor > 0 or a list of them, e.g. [0.3, 0.1] (got {spec!r})")
+    if any(f == 1 for f in factors) or len({f < 1 for f in factors}) > 1:
+        raise UserError(f"{where}: {factors}: every factor must refine in the same direction "
+                        "(all < 1 or all > 1; 1 would repeat the base)")
+    steps = [abs(math.log(f)) for f in factors]
+    if any(b <= a for a, b in zip(steps, steps[1:])):
+        raise UserError(f"{where}: {factors}: list the rungs coarse to fine, each further from 1 "
+                        "than the one before (e.g. [0.3, 0.1])")
+    return [float(f) for f in factors]
+
+
+def variant_name(knob: str, rung: int) -> str:
+    """Rung 1 keeps the knob's name (a one-factor refine_by); finer rungs are knob_2, knob_3..."""
+    return knob if rung == 1 else f"{knob}_{rung}"
+
+
 def variants(profile_settings: dict, refine_by: dict) -> dict[str, dict]:
     """{variant name: {knob: refined value}} for one base profile; "base" changes nothing.
 
-    A knob the profile does not have is a config error; a knob already at its floor (e.g.
-    stiffness_reduction 1: real stiffness) cannot be refined and is left out.
+    A knob the profile does not have is a config error; a rung at or below a knob's floor (e.g.
+    stiffness_reduction 1: real stiffness) is clamped to it, and a rung equal to the base or to
+    the rung before it is left out.
     """
     out: dict[str, dict] = {BASE: {}}
-    for knob, factor in refine_by.items():
+    for knob, spec in refine_by.items():
         if knob not in profile_settings:
             raise UserError(f"convergence.refine_by.{knob}: the profile has no such knob; "
                             f"its knobs are {sorted(profile_settings)}")
-        value = float(profile_settings[knob]) * float(factor)
-        value = max(value, KNOB_MINIMUM.get(knob, -math.inf))
-        if value != float(profile_settings[knob]):
-            out[knob] = {knob: value}
+        base = float(profile_settings[knob])
+        seen = {base}
+        for rung, factor in enumerate(refinement_factors(knob, spec), start=1):
+            value = max(base * factor, KNOB_MINIMUM.get(knob, -math.inf))
+            if value not in seen:
+                out[variant_name(knob, rung)] = {knob: value}
+                seen.add(value)
     return out
 
 
@@ -60,6 +89,21 @@ def paired_shift(refined: pd.DataFrame, base: pd.DataFrame) -> tuple[float, floa
         return float(d.mean()), float("nan"), float("nan")
     se = float(d.std(ddof=1) / math.sqrt(d.size))
     return float(d.mean()), se, t95(d.size) * se
+
+
+def seeds_to_decide(shift: float, sd_d: float, tolerance_deg: float, max_seeds: int = 1000) -> float:
+    """Seeds a paired study would need for a verdict if the shift and the sd of the per-seed
+    differences stayed as measured: the least n with t(0.975, n-1) sd_d / sqrt(n) below the
+    distance of the shift from the tolerance. inf when the shift sits on the tolerance (or
+    more than max_seeds would be needed): a planning figure for the next study, not a result.
+    """
+    margin = abs(abs(shift) - tolerance_deg)
+    if not (math.isfinite(sd_d) and margin > 0):
+        return math.inf
+    for n in range(2, max_seeds + 1):
+        if t95(n) * sd_d / math.sqrt(n) < margin:
+            return float(n)
+    return math.inf
 
 
 def _shift_verdict(shift: float, half_width: float, tol: float) -> str:
@@ -99,12 +143,14 @@ def convergence_table(runs: pd.DataFrame, tolerance_deg: float) -> pd.DataFrame:
                    "sd_angle_deg": float(a.std(ddof=1)) if a.size > 1 else float("nan"),
                    "wall_time_s_mean": float(g.wall_time_s.mean())}
             if variant == BASE:
-                row.update(shift_deg=0.0, shift_se_deg=0.0, shift_ci95_deg=0.0, verdict="")
+                row.update(shift_deg=0.0, shift_se_deg=0.0, shift_ci95_deg=0.0, verdict="",
+                           seeds_to_decide=float("nan"))
             else:
                 shift, se, half = paired_shift(g, base)
                 row.update(shift_deg=shift, shift_se_deg=se, shift_ci95_deg=half,
                            verdict=_shift_verdict(shift, half, tolerance_deg) if math.isfinite(half)
-                           else "undetermined")
+                           else "undetermined",
+                           seeds_to_decide=seeds_to_decide(shift, se * math.sqrt(a.size), tolerance_deg))
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -119,24 +165,101 @@ def profile_verdicts(table: pd.DataFrame) -> dict[str, str]:
     return out
 
 
+def ladder_table(runs: pd.DataFrame, base_values: dict[str, dict], tolerance_deg: float) -> pd.DataFrame:
+    """For each knob refined in two or more rungs: every level against the finest one tested.
+
+    runs: as for :func:`convergence_table`, plus a column ``knob`` (the knob a variant refines;
+    empty for the base). base_values: {profile: its settings} (the base level of each knob).
+    Rows: profile, knob, level (0 = base), value, mean angle, shift = level minus finest (paired
+    by seed), SE, 95 % half-width, verdict, and ``converged_from``: the coarsest value from which
+    every finer level stays within tolerance of the finest (NaN if none), so a ladder answers
+    "how fine must this knob be" rather than only "is the base fine enough".
+    """
+    if "knob" not in runs.columns:
+        raise UserError("convergence runs table lacks the column 'knob'")
+    rows = []
+    for profile, grp in runs.groupby("profile", sort=False):
+        base = grp[grp.variant == BASE]
+        for knob, kg in grp[grp.variant != BASE].groupby("knob", sort=False):
+            rungs = list(dict.fromkeys(kg.variant))       # config order: coarse to fine
+            if len(rungs) < 2:
+                continue
+            levels = [(float(base_values[profile][knob]), base)] + \
+                     [(float(kg[kg.variant == v].knob_value.iloc[0]), kg[kg.variant == v]) for v in rungs]
+            finest_value, finest = levels[-1]
+            krows = []
+            for i, (value, g) in enumerate(levels):
+                shift, se, half = paired_shift(g, finest) if i < len(levels) - 1 else (0.0, 0.0, 0.0)
+                verdict = ("" if i == len(levels) - 1 else
+                           _shift_verdict(shift, half, tolerance_deg) if math.isfinite(half) else "undetermined")
+                krows.append({"profile": profile, "knob": knob, "level": i, "value": value,
+                              "n_seeds": len(g), "mean_angle_deg": float(g.angle_deg.mean()),
+                              "sd_angle_deg": float(g.angle_deg.std(ddof=1)),
+                              "shift_vs_finest_deg": shift, "shift_se_deg": se, "shift_ci95_deg": half,
+                              "verdict": verdict, "finest": i == len(levels) - 1,
+                              "wall_time_s_mean": float(g.wall_time_s.mean())})
+            converged_from = float("nan")
+            for r in reversed(krows[:-1]):
+                if r["verdict"] != "converged":
+                    break
+                converged_from = r["value"]
+            for r in krows:
+                r["converged_from"] = converged_from
+            rows += krows
+    return pd.DataFrame(rows)
+
+
+def ladder_markdown(ladders: pd.DataFrame, tolerance_deg: float) -> str:
+    """The refinement ladders as a Markdown table (empty string if there are none)."""
+    if ladders.empty:
+        return ""
+    lines = ["", f"Refinement ladders: each level against the finest level tested of the same knob "
+             f"(paired by seed, tolerance {tolerance_deg:g} deg).", "",
+             "| profile | knob | value | seeds | mean angle (deg) | sd (deg) | shift vs finest (deg) "
+             "| 95 % interval (deg) | verdict | wall time per run (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in ladders.itertuples():
+        finest = bool(r.finest)
+        interval = "(finest)" if finest else \
+            f"[{r.shift_vs_finest_deg - r.shift_ci95_deg:+.2f}, {r.shift_vs_finest_deg + r.shift_ci95_deg:+.2f}]"
+        lines.append(f"| {r.profile} | {r.knob} | {r.value:g} | {r.n_seeds} | {r.mean_angle_deg:.2f} "
+                     f"| {r.sd_angle_deg:.2f} | {'' if finest else f'{r.shift_vs_finest_deg:+.2f}'} "
+                     f"| {interval} | {r.verdict} | {r.wall_time_s_mean:.0f} |")
+    lines.append("")
+    for (profile, knob), g in ladders.groupby(["profile", "knob"], sort=False):
+        cf = g.converged_from.iloc[0]
+        finest = g.value.iloc[-1]
+        lines.append(f"- {profile}, {knob}: " + (f"converged from {cf:g} (within {tolerance_deg:g} deg of {finest:g})"
+                                                 if math.isfinite(cf) else
+                                                 f"no level shown within {tolerance_deg:g} deg of {finest:g}"))
+    return "\n".join(lines) + "\n"
+
+
 def _interval(r) -> str:
     if r.variant == BASE or not math.isfinite(r.shift_ci95_deg):
         return ""
     return f"[{r.shift_deg - r.shift_ci95_deg:+.2f}, {r.shift_deg + r.shift_ci95_deg:+.2f}]"
 
 
+def _seeds(r) -> str:
+    if r.variant == BASE or r.verdict != "undetermined":
+        return ""
+    return f"~{r.seeds_to_decide:.0f}" if math.isfinite(r.seeds_to_decide) else "> 1000"
+
+
 def to_markdown(table: pd.DataFrame, verdicts: dict[str, str], tolerance_deg: float) -> str:
     lines = [f"Tolerance on the mean angle: {tolerance_deg:g} deg; shift = refined minus base mean, "
              "paired by seed: SE = sd of the per-seed differences / sqrt(seeds), 95 % interval = "
-             "shift +- t(0.975, seeds-1) SE.", "",
+             "shift +- t(0.975, seeds-1) SE. Seeds to decide: how many seeds an undetermined "
+             "verdict would need if its shift and spread stayed as measured (planning only).", "",
              "| profile | variant (refined knob = value) | seeds | particles | mean angle (deg) | sd (deg) "
-             "| shift (deg) | SE (deg) | 95 % interval (deg) | verdict | wall time per run (s) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| shift (deg) | SE (deg) | 95 % interval (deg) | verdict | seeds to decide | wall time per run (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
         name = "base" if r.variant == BASE else f"{r.variant} = {r.knob_value:g}"
         lines.append(f"| {r.profile} | {name} | {r.n_seeds} | {r.n_particles_mean:.0f} | {r.mean_angle_deg:.2f} "
                      f"| {r.sd_angle_deg:.2f} | {r.shift_deg:+.2f} | {r.shift_se_deg:.2f} "
-                     f"| {_interval(r)} | {r.verdict} "
+                     f"| {_interval(r)} | {r.verdict} | {_seeds(r)} "
                      f"| {r.wall_time_s_mean:.0f} |")
     lines.append("")
     lines += [f"- profile **{p}**: {v}" for p, v in verdicts.items()]

@@ -61,11 +61,13 @@ rule conv_table:
     output:
         runs="results/convergence/runs.csv",
         table="results/convergence/table.csv",
+        ladders="results/convergence/ladders.csv",
         markdown="results/convergence/table.md",
         summary="results/convergence/summary.json",
         figure="results/convergence/convergence.png",
     params:
         variants=CONV_VARIANTS,
+        base_settings={p: config["profiles"][p] for p in CONV["profiles"]},
         tolerance=CONV["tolerance_deg"],
         measure=MEASURE,
     log:

@@ -109,6 +109,14 @@ properties:
                 name: {enum: [hertz_mindlin, jkr_adhesion, rolling_constant_torque]}
       default_pair: {type: string}
       pair_update_period: {type: integer, minimum: 1, default: 10}
+      adhesion_under_stiffness_reduction:
+        description: >-
+          what a profile's stiffness_reduction k keeps of the JKR adhesion: keep_pull_off (surface
+          energy unchanged: the pull-off force and Bond number stay, the separation work grows as
+          k^(2/3)) or keep_separation_work (surface energy x k^(-2/5), Washino et al. 2018).
+          Absent means keep_pull_off (demcal.sim.params; no schema default, so that configs
+          written before the option keep their physics hash and their finished runs)
+        enum: [keep_pull_off, keep_separation_work]
       pairs:
         type: object
         minProperties: 1
@@ -189,10 +197,15 @@ properties:
         default: [101, 102, 103]
       tolerance_deg: {$ref: "#/$defs/positive", default: 1.0}
       refine_by:
-        description: factor each knob is multiplied by in its refined variant
+        description: >-
+          factor each knob is multiplied by in its refined variant, or a list of factors (a
+          refinement ladder, coarse to fine: each level is then also judged against the finest)
         type: object
         minProperties: 1
-        additionalProperties: {$ref: "#/$defs/positive"}
+        additionalProperties:
+          oneOf:
+            - {$ref: "#/$defs/positive"}
+            - {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
         default: {particle_scale: 0.8, dt_safety: 0.5, stiffness_reduction: 0.3, lift_speed_factor: 0.3}
 
   bending_test:

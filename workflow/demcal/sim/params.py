@@ -11,6 +11,10 @@ Fidelity scaling rules (profile keys), each with its reason:
   geometry_scale         cylinder diameter, height and fill x g (keeps enough particles across)
   stiffness_reduction k  particle Young's moduli / k; the time step, a fraction dt_safety of the
                          P-wave step of the scaled particles, grows as sqrt(k) s; walls keep steel's E
+    -> surface energy by contact.adhesion_under_stiffness_reduction: keep_pull_off (unchanged:
+       the JKR pull-off 1.5 pi gamma R* and the Bond number stay; the work to separate a contact,
+       ~ gamma^(5/3) R^(4/3) E^(-2/3), grows as k^(2/3)) or keep_separation_work (x k^(-2/5):
+       that work stays, the pull-off falls; Washino, Chan & Tanaka 2018, Powder Technol. 325)
   lift_speed_factor      lift speed x f (the lab's 100 mm/min would cost most of the run)
 """
 from __future__ import annotations
@@ -82,6 +86,17 @@ def with_profile_overrides(cfg: dict, profile: str, items) -> dict:
     return validate_config(out, source=f"profile {profile!r} with --profile-set")
 
 
+def surface_energy_stiffness_factor(contact: dict, k: float) -> float:
+    """What the surface energy is multiplied by at stiffness_reduction k (see the module doc)."""
+    rule = contact.get("adhesion_under_stiffness_reduction", "keep_pull_off")
+    if rule == "keep_pull_off":
+        return 1.0
+    if rule == "keep_separation_work":
+        return k ** -0.4
+    raise UserError(f"contact.adhesion_under_stiffness_reduction: {rule!r} is not a rule; "
+                    "use keep_pull_off or keep_separation_work")
+
+
 def _common(cfg, profile, seed, levels):
     prof = profile_settings(cfg, profile)
     s = float(prof.get("particle_scale", 1.0))
@@ -95,8 +110,9 @@ def _common(cfg, profile, seed, levels):
                       "poisson_ratio": float(m["poisson_ratio"])}
     walls = sorted(n for n, m in cfg["materials"].items() if m.get("role") == "wall")
     pairs = apply_factor_levels(cfg, levels)
+    energy_scale = s * s * surface_energy_stiffness_factor(cfg["contact"], k)
     for p in pairs.values():
-        p["surface_energy"] = float(p.get("surface_energy", 0.0)) * s * s
+        p["surface_energy"] = float(p.get("surface_energy", 0.0)) * energy_scale
     particles = {}
     for name, p in cfg["particles"].items():
         if p["shape"] == "sphere":
