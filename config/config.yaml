@@ -96,8 +96,8 @@ convergence:
   refine_by:                      # a factor, or a ladder of factors (coarse to fine)
     particle_scale: 0.8           # 20 % smaller particles: ~1.95x as many
     dt_safety: 0.5                # half the time step
-    stiffness_reduction: [0.3, 0.1]   # particles 3.3x and 10x stiffer
-    lift_speed_factor: [0.3, 0.1]     # cylinder lifted 3.3x and 10x slower
+    stiffness_reduction: [0.3, 0.1, 0.01]   # 3.3x, 10x stiffer, and real stiffness (k = 1 at tiny)
+    lift_speed_factor: [0.3, 0.1, 0.03]     # cylinder lifted 3.3x, 10x, 33x slower
 
 # Compressed-mat bending verification (paper: pressed at 100 mm/min to 20 kN, held 60 s; bending
 # strength simulated 50,300 Pa vs measured 51,009 Pa, R2 0.976 between the curves). The paper
