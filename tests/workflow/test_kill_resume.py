@@ -5,6 +5,7 @@ Uses the first four PB runs of config/tiny.yaml as targets so it stays a few min
 """
 from __future__ import annotations
 
+import base64
 import json
 import re
 import subprocess
@@ -30,7 +31,15 @@ def cmd(workdir, *args):
 
 
 def done(workdir):
-    return sorted(r for r in RUNS if (workdir / "results" / "pb" / "runs" / r / "result.json").is_file())
+    """Runs Snakemake has finished: result.json written and no output of the job still marked
+    incomplete. A job killed after it wrote result.json but before Snakemake closed it (pile.png,
+    benchmark) is incomplete and rightly rerun; counting it as done made this test flaky on a
+    loaded machine, where that window is wide."""
+    inc = workdir / ".snakemake" / "incomplete"
+    open_paths = {base64.urlsafe_b64decode(m.name).decode() for m in inc.iterdir()} if inc.is_dir() else set()
+    return sorted(r for r in RUNS
+                  if (workdir / "results" / "pb" / "runs" / r / "result.json").is_file()
+                  and not any(p.startswith(f"results/pb/runs/{r}/") for p in open_paths))
 
 
 def angles(workdir):
