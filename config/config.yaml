@@ -37,6 +37,10 @@ contact:
   mechanisms: [hertz_mindlin, jkr_adhesion, rolling_constant_torque]
   default_pair: RRS-RRS          # exact from the first step of each contact (most frequent pair)
   pair_update_period: 10         # steps between per-pair corrections of the other pairs
+  # adhesion_under_stiffness_reduction: keep_pull_off (default: surface energy unchanged) or
+  # keep_separation_work (x k^-0.4). Measured (README, "Stiffness reduction and adhesion"): at
+  # tiny, Table 1 centre, keep_pull_off at k = 100 is 17.6 deg steeper than the real stiffness;
+  # keep_separation_work at k = 10 matches it within 0.11 deg on 4 of 5 seeds.
   # baseline of every pair property; a factor (below) replaces its own property by its level.
   # Factor-controlled values here are the centres of Table 1 ranges (the paper's "intermediate level").
   pairs:
