@@ -13,6 +13,9 @@ Student quantile (2.78 for 5 seeds) is wider than the normal 1.96, as it must be
 - not converged: the interval lies entirely outside +-tolerance;
 - undetermined: neither (the seed spread is too large for the number of seeds: add seeds).
 
+A knob given a list of factors is a refinement ladder (:func:`ladder_table`): every level is also
+judged against the finest, which says from which value on the knob is converged.
+
 A profile is converged when every knob is. Pure data handling: the runs come from
 ``demcal repose --profile-set`` (workflow/rules/convergence.smk).
 """
@@ -186,7 +189,7 @@ def ladder_table(runs: pd.DataFrame, base_values: dict[str, dict], tolerance_deg
                 continue
             levels = [(float(base_values[profile][knob]), base)] + \
                      [(float(kg[kg.variant == v].knob_value.iloc[0]), kg[kg.variant == v]) for v in rungs]
-            finest_value, finest = levels[-1]
+            finest = levels[-1][1]
             krows = []
             for i, (value, g) in enumerate(levels):
                 shift, se, half = paired_shift(g, finest) if i < len(levels) - 1 else (0.0, 0.0, 0.0)
