@@ -37,10 +37,6 @@ contact:
   mechanisms: [hertz_mindlin, jkr_adhesion, rolling_constant_torque]
   default_pair: RRS-RRS          # exact from the first step of each contact (most frequent pair)
   pair_update_period: 10         # steps between per-pair corrections of the other pairs
-  # adhesion_under_stiffness_reduction: keep_pull_off (default: surface energy unchanged) or
-  # keep_separation_work (x k^-0.4). Measured (README, "Stiffness reduction and adhesion"): at
-  # tiny, Table 1 centre, keep_pull_off at k = 100 is 17.6 deg steeper than the real stiffness;
-  # keep_separation_work at k = 10 matches it within 0.11 deg on 4 of 5 seeds.
   # baseline of every pair property; a factor (below) replaces its own property by its level.
   # Factor-controlled values here are the centres of Table 1 ranges (the paper's "intermediate level").
   pairs:
@@ -77,6 +73,10 @@ profile: standard
 # surface energy is multiplied by s^2 so the Bond number (adhesion / weight) stays the paper's.
 # geometry_scale multiplies the cylinder and fill; stiffness_reduction divides particle Young's
 # moduli (the time step grows with its square root); lift_speed_factor multiplies the lift speed.
+# adhesion_under_stiffness_reduction: keep_pull_off (absent = this: surface energy unchanged) or
+# keep_separation_work (x k^-0.4). Measured (README, "Stiffness reduction and adhesion"): at tiny,
+# Table 1 centre, keep_pull_off at k = 100 is 17.6 deg steeper than the real stiffness;
+# keep_separation_work at k = 10 matches it within 0.11 deg on 4 of 5 seeds.
 profiles:
   tiny:     {particle_scale: 1.0, geometry_scale: 0.7, stiffness_reduction: 100, lift_speed_factor: 100,
              dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_speed_fraction: 0.1, rest_moving_fraction: 0.02}

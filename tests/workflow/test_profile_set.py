@@ -36,9 +36,10 @@ def test_adhesion_rule_under_stiffness_reduction():
     pull_off = repose_params(cfg, "tiny", 1, {"X9": 0.5})
     assert pull_off["pairs"]["RRS-RRS"]["surface_energy"] == pytest.approx(0.5)
     cfg2 = load_config()
-    cfg2["contact"]["adhesion_under_stiffness_reduction"] = "keep_separation_work"
+    cfg2["profiles"]["tiny"]["adhesion_under_stiffness_reduction"] = "keep_separation_work"
     work = repose_params(cfg2, "tiny", 1, {"X9": 0.5})
     assert work["pairs"]["RRS-RRS"]["surface_energy"] == pytest.approx(0.5 * k ** -0.4)
+    assert "adhesion_under_stiffness_reduction" not in work["numerics"]   # a scaling rule, not a knob
     for pair, p in pull_off["pairs"].items():
         assert work["pairs"][pair]["surface_energy"] == pytest.approx(p["surface_energy"] * k ** -0.4)
     # the separation work at the reduced modulus equals the pull-off rule's at the full one
@@ -46,6 +47,6 @@ def test_adhesion_rule_under_stiffness_reduction():
     assert (k ** -0.4) ** (5 / 3) * e_ratio ** (-2 / 3) == pytest.approx(1.0)
     from demcal.config import validate_config
     cfg3 = load_config()
-    cfg3["contact"]["adhesion_under_stiffness_reduction"] = "keep_work"
+    cfg3["profiles"]["tiny"]["adhesion_under_stiffness_reduction"] = "keep_work"
     with pytest.raises(UserError, match="adhesion_under_stiffness_reduction"):
         validate_config(cfg3, source="test")

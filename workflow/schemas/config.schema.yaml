@@ -109,14 +109,6 @@ properties:
                 name: {enum: [hertz_mindlin, jkr_adhesion, rolling_constant_torque]}
       default_pair: {type: string}
       pair_update_period: {type: integer, minimum: 1, default: 10}
-      adhesion_under_stiffness_reduction:
-        description: >-
-          what a profile's stiffness_reduction k keeps of the JKR adhesion: keep_pull_off (surface
-          energy unchanged: the pull-off force and Bond number stay, the separation work grows as
-          k^(2/3)) or keep_separation_work (surface energy x k^(-2/5), Washino et al. 2018).
-          Absent means keep_pull_off (demcal.sim.params; no schema default, so that configs
-          written before the option keep their physics hash and their finished runs)
-        enum: [keep_pull_off, keep_separation_work]
       pairs:
         type: object
         minProperties: 1
@@ -175,6 +167,14 @@ properties:
         settle_max_time: {$ref: "#/$defs/positive"}
         rest_max_time: {$ref: "#/$defs/positive"}
         rest_kinetic_ratio: {$ref: "#/$defs/positive"}
+        adhesion_under_stiffness_reduction:
+          description: >-
+            what the profile's stiffness_reduction k keeps of the JKR adhesion: keep_pull_off
+            (surface energy unchanged: the pull-off force and Bond number stay, the separation work
+            grows as k^(2/3)) or keep_separation_work (surface energy x k^(-2/5), Washino et al.
+            2018). Absent means keep_pull_off (demcal.sim.params; no schema default, so that
+            profiles written before the option keep their physics hash and their finished runs)
+          enum: [keep_pull_off, keep_separation_work]
       additionalProperties: {type: [number, integer, boolean, string]}
 
   convergence:

@@ -11,7 +11,7 @@ Fidelity scaling rules (profile keys), each with its reason:
   geometry_scale         cylinder diameter, height and fill x g (keeps enough particles across)
   stiffness_reduction k  particle Young's moduli / k; the time step, a fraction dt_safety of the
                          P-wave step of the scaled particles, grows as sqrt(k) s; walls keep steel's E
-    -> surface energy by contact.adhesion_under_stiffness_reduction: keep_pull_off (unchanged:
+    -> surface energy by the profile's adhesion_under_stiffness_reduction: keep_pull_off (unchanged:
        the JKR pull-off 1.5 pi gamma R* and the Bond number stay; the work to separate a contact,
        ~ gamma^(5/3) R^(4/3) E^(-2/3), grows as k^(2/3)) or keep_separation_work (x k^(-2/5):
        that work stays, the pull-off falls; Washino, Chan & Tanaka 2018, Powder Technol. 325)
@@ -86,14 +86,21 @@ def with_profile_overrides(cfg: dict, profile: str, items) -> dict:
     return validate_config(out, source=f"profile {profile!r} with --profile-set")
 
 
-def surface_energy_stiffness_factor(contact: dict, k: float) -> float:
-    """What the surface energy is multiplied by at stiffness_reduction k (see the module doc)."""
-    rule = contact.get("adhesion_under_stiffness_reduction", "keep_pull_off")
+# Profile keys that set how a run is scaled, not numerics for the YADE script.
+ADHESION_RULE_KEY = "adhesion_under_stiffness_reduction"
+
+
+def surface_energy_stiffness_factor(prof: dict, k: float) -> float:
+    """What the surface energy is multiplied by at stiffness_reduction k (see the module doc).
+
+    The rule is a profile key because it belongs to the approximation a profile makes: `tiny`
+    keeps the pull-off, a profile at near-real stiffness may keep the separation work."""
+    rule = prof.get(ADHESION_RULE_KEY, "keep_pull_off")
     if rule == "keep_pull_off":
         return 1.0
     if rule == "keep_separation_work":
         return k ** -0.4
-    raise UserError(f"contact.adhesion_under_stiffness_reduction: {rule!r} is not a rule; "
+    raise UserError(f"profiles.*.{ADHESION_RULE_KEY}: {rule!r} is not a rule; "
                     "use keep_pull_off or keep_separation_work")
 
 
@@ -110,7 +117,7 @@ def _common(cfg, profile, seed, levels):
                       "poisson_ratio": float(m["poisson_ratio"])}
     walls = sorted(n for n, m in cfg["materials"].items() if m.get("role") == "wall")
     pairs = apply_factor_levels(cfg, levels)
-    energy_scale = s * s * surface_energy_stiffness_factor(cfg["contact"], k)
+    energy_scale = s * s * surface_energy_stiffness_factor(prof, k)
     for p in pairs.values():
         p["surface_energy"] = float(p.get("surface_energy", 0.0)) * energy_scale
     particles = {}
@@ -166,7 +173,8 @@ def repose_params(cfg: dict, profile: str, seed: int, levels: dict | None = None
         "settled_solid_fraction": float(rt.get("settled_solid_fraction", 0.55)),
     }
     out["numerics"] = {key: prof[key] for key in prof if key not in
-                       ("particle_scale", "geometry_scale", "stiffness_reduction", "lift_speed_factor")}
+                       ("particle_scale", "geometry_scale", "stiffness_reduction", "lift_speed_factor",
+                        ADHESION_RULE_KEY)}
     out["numerics"].setdefault("check_every", 200)
     return out
 
@@ -185,7 +193,8 @@ def bending_profile(cfg: dict, profile: str) -> dict:
     except KeyError:
         raise UserError(f"profile {profile!r} has no mat settings; config.bending_profiles has "
                         f"{sorted(cfg.get('bending_profiles', {}))}") from None
-    merged = {k: prof[k] for k in ("particle_scale", "stiffness_reduction", "dt_safety") if k in prof}
+    merged = {k: prof[k] for k in ("particle_scale", "stiffness_reduction", "dt_safety", ADHESION_RULE_KEY)
+              if k in prof}
     merged.update(bprof)
     return merged
 
@@ -203,8 +212,8 @@ def bending_params(cfg: dict, profile: str, seed: int, levels: dict | None = Non
     bprof = bending_profile(cfg, profile)
     cfg2 = copy.deepcopy(cfg)
     cfg2["profiles"][profile] = {**cfg2["profiles"][profile],
-                                 **{k: bprof[k] for k in ("particle_scale", "stiffness_reduction")
-                                    if k in bprof}}
+                                 **{k: bprof[k] for k in ("particle_scale", "stiffness_reduction",
+                                                          ADHESION_RULE_KEY) if k in bprof}}
     _, out = _common(cfg2, profile, seed, levels or {})
     bt = cfg["bending_test"]
     g = float(bprof.get("geometry_scale", 1.0))
@@ -249,7 +258,7 @@ def bending_params(cfg: dict, profile: str, seed: int, levels: dict | None = Non
         "floor_clearance_factor": float(bt.get("floor_clearance_factor", 1.0)),
     }
     out["numerics"] = {key: bprof[key] for key in bprof if key not in BENDING_SCALING_KEYS
-                       and key not in ("hold_time", "eject_time")}
+                       and key not in ("hold_time", "eject_time", ADHESION_RULE_KEY)}
     for key, default in (("check_every", 20), ("record_every", 20), ("smoothing_window", 5),
                          ("generation_solid_fraction", 0.3), ("clump_discretization", 12),
                          ("domain_radius_factor", 3.0), ("blowup_factor", 2.0),
