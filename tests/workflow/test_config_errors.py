@@ -127,3 +127,16 @@ def test_bending_jobs_follow_the_switch(tmp_path, cfgfile, n_bending):
         assert re.search(rf"bending_run\s+{n_bending}\b", stats) and re.search(r"bending_summary\s+1\b", stats), stats
     else:
         assert "bending" not in stats, stats
+
+
+def test_near_real_convergence_overlay_dry_run(tmp_path):
+    """The committed overlay behind README's near-real lift ladder builds its DAG: 3 lift levels
+    (factors 30, 10, 3) x 3 seeds, and nothing of the study."""
+    res = subprocess.run([str(SNAKEMAKE), "-n", "convergence", "-s", str(ROOT / "Snakefile"),
+                          "--directory", str(tmp_path),
+                          "--configfile", str(ROOT / "config/convergence_near_real.yaml")],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]
+    assert re.search(r"conv_run\s+9\b", stats), stats
+    assert "pb_run" not in stats, stats
