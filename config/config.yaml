@@ -77,6 +77,7 @@ profile: standard
 # keep_separation_work (x k^-0.4). Measured (README, "Stiffness reduction and adhesion"): at tiny,
 # Table 1 centre, keep_pull_off at k = 100 is 17.6 deg steeper than the real stiffness;
 # keep_separation_work at k = 10 matches it within 0.11 deg on 4 of 5 seeds.
+# progress_log_every_s (default 60): wall seconds between progress lines of a long phase in the run's log.
 profiles:
   tiny:     {particle_scale: 1.0, geometry_scale: 0.7, stiffness_reduction: 100, lift_speed_factor: 100,
              dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_speed_fraction: 0.1, rest_moving_fraction: 0.02}

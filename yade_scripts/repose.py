@@ -78,10 +78,20 @@ def run(params, outdir, log):
     log(f"dt = {dt:.3e} s ({num['dt_safety']} x P-wave), {len(spheres)} spheres, "
         f"{len(dynamic_bodies())} particles")
 
+    progress_every_s = float(num.get("progress_log_every_s", 60.0))
+
     def phase(name, condition, max_time, min_time=0.0, fail_if_capped=True):
         t0 = O.time
-        ok = run_until(lambda: wd.reason is not None or (O.time - t0 >= min_time and condition()),
-                       max_steps=int(max_time / O.dt) + 1, check_every=wd.check_every)
+        next_report = [time.time() + progress_every_s]
+
+        def finished():
+            # a lab-speed lift runs for hours: say where the phase is, once a wall-clock interval
+            if time.time() >= next_report[0]:
+                next_report[0] += progress_every_s
+                log(f"{name}: {O.time - t0:.3f} of at most {max_time:.3g} s simulated, "
+                    f"{100 * wd.moving_fraction(v_rest):.1f} % moving")
+            return wd.reason is not None or (O.time - t0 >= min_time and condition())
+        ok = run_until(finished, max_steps=int(max_time / O.dt) + 1, check_every=wd.check_every)
         wd.raise_if_tripped()
         if not ok and fail_if_capped:
             raise SimulationFailed(
