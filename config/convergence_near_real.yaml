@@ -3,8 +3,10 @@
 # (in a separate clone: it writes results/convergence/ like the committed study).
 # The profile (a candidate for a converged one) is tiny's geometry and numerics with the
 # stiffness and adhesion rule that matched the real stiffness at Table 1's centre (k = 10,
-# keep_separation_work: within 0.11 deg on 4 of 5 seeds), lifted 30x faster than the lab; the ladder lifts it 3.3x and 10x slower (factors 10
-# and 3). Seeds 101, 103, 104: a factor-3 run costs ~29 min of one core (1,741 s measured).
+# keep_separation_work: within 0.11 deg on 4 of 5 seeds), lifted 30x faster than the lab; the
+# ladder lifts it 3.3x and 10x slower (factors 10 and 3). Seeds 101, 103, 104: a factor-3 run
+# costs ~30 min of one core (1,741-1,877 s of CPU measured). Result: README, "Lift speed at
+# near-real adhesion" (not converged at factor 3).
 extends: config/config.yaml
 profiles:
   candidate: {particle_scale: 1.0, geometry_scale: 0.7, stiffness_reduction: 10, lift_speed_factor: 30,

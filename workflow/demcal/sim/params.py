@@ -86,7 +86,8 @@ def with_profile_overrides(cfg: dict, profile: str, items) -> dict:
     return validate_config(out, source=f"profile {profile!r} with --profile-set")
 
 
-# Profile keys that set how a run is scaled, not numerics for the YADE script.
+# The profile key of the adhesion rule: it sets how a run is scaled, so it is no numeric knob
+# of the YADE script (kept out of `numerics`); a bending profile may override it like k.
 ADHESION_RULE_KEY = "adhesion_under_stiffness_reduction"
 
 
