@@ -17,4 +17,4 @@ convergence:
   profiles: [candidate]
   seeds: [101, 103, 104]
   refine_by: {particle_scale: null, dt_safety: null, stiffness_reduction: null,
-              lift_speed_factor: [0.3333333333, 0.1]}
+              lift_speed_factor: [0.3333333333, 0.1, 0.0333333333]}

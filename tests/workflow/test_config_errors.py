@@ -130,13 +130,13 @@ def test_bending_jobs_follow_the_switch(tmp_path, cfgfile, n_bending):
 
 
 def test_near_real_convergence_overlay_dry_run(tmp_path):
-    """The committed overlay behind README's near-real lift ladder builds its DAG: 3 lift levels
-    (factors 30, 10, 3) x 3 seeds, and nothing of the study."""
+    """The committed overlay behind README's near-real lift ladder builds its DAG: 4 lift levels
+    (factors 30, 10, 3, 1 = the lab speed) x 3 seeds, and nothing of the study."""
     res = subprocess.run([str(SNAKEMAKE), "-n", "convergence", "-s", str(ROOT / "Snakefile"),
                           "--directory", str(tmp_path),
                           "--configfile", str(ROOT / "config/convergence_near_real.yaml")],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
     stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]
-    assert re.search(r"conv_run\s+9\b", stats), stats
+    assert re.search(r"conv_run\s+12\b", stats), stats
     assert "pb_run" not in stats, stats
