@@ -88,6 +88,12 @@ profiles:
   paper:    {particle_scale: 1.0, geometry_scale: 1.0, stiffness_reduction: 1, lift_speed_factor: 1,
              dt_safety: 0.3, settle_max_time: 3.0, rest_max_time: 10.0, rest_speed_fraction: 0.02, rest_moving_fraction: 0.01}
 
+# Wall-clock limit of one simulation job (minutes) per profile: resources.runtime of the repose and
+# bending rules, which profiles/slurm passes as the job's time limit (a profile not listed: 60).
+# Measured on an idle core (README, "What the default study costs"): repose tiny 0.5 min, quick
+# 1.6, standard 7 (bending at standard 13); paper is estimated at ~16 h ("No profile is converged").
+job_runtime_min: {tiny: 10, quick: 30, standard: 60, paper: 1440}
+
 # Convergence study (`snakemake -j2 convergence`, not part of the default target): each knob of a
 # base profile is refined by the factor below (one at a time), every variant runs the same
 # seeds, and a refinement whose mean-angle shift stays within +-tolerance_deg (95 % interval,

@@ -4,15 +4,18 @@
 # The profile (a candidate for a converged one) is tiny's geometry and numerics with the
 # stiffness and adhesion rule that matched the real stiffness at Table 1's centre (k = 10,
 # keep_separation_work: within 0.11 deg on 4 of 5 seeds), lifted 30x faster than the lab; the
-# ladder lifts it 3.3x and 10x slower (factors 10 and 3). Seeds 101, 103, 104: a factor-3 run
-# costs ~30 min of one core (1,741-1,877 s of CPU measured). Result: README, "Lift speed at
-# near-real adhesion" (not converged at factor 3).
+# ladder lifts it 3.3x, 10x and 30x slower (factors 10, 3 and 1 = the lab's 100 mm/min). Seeds
+# 101, 103, 104: a factor-3 run costs ~30 min of one core (1,741-1,877 s of CPU measured), a
+# factor-1 run ~2 h. Result: README, "Lift speed at near-real adhesion".
 extends: config/config.yaml
 profiles:
   candidate: {particle_scale: 1.0, geometry_scale: 0.7, stiffness_reduction: 10, lift_speed_factor: 30,
               adhesion_under_stiffness_reduction: keep_separation_work,
               dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_speed_fraction: 0.1,
               rest_moving_fraction: 0.02}
+# time limit of one run (resources.runtime; SLURM's --time): the base ran 283 s wall on a loaded
+# machine; each rung gets this times its cost (demcal.convergence.cost_multiplier: 30x at factor 1)
+job_runtime_min: {candidate: 10}
 convergence:
   profiles: [candidate]
   seeds: [101, 103, 104]

@@ -136,3 +136,15 @@ def test_seeds_to_decide_is_the_least_n_whose_interval_clears_the_tolerance():
     assert half(n) < 1.0 <= half(n - 1)
     assert conv.seeds_to_decide(3.0, 2.0, 1.0) < n          # a shift far outside is quicker to show
     assert conv.seeds_to_decide(1.0, 2.0, 1.0) == np.inf     # on the tolerance: never
+
+
+def test_cost_multiplier_follows_the_refined_knobs():
+    """A 30x slower lift costs 30x, a 100x stiffer material 10x (dt ~ k^-0.5), 0.8x particles
+    0.8^-4; unknown knobs and the base cost 1; a coarsening costs less than 1."""
+    base = {"lift_speed_factor": 30.0, "stiffness_reduction": 100.0, "particle_scale": 1.0, "dt_safety": 0.3}
+    assert conv.cost_multiplier(base, {}) == 1.0
+    assert conv.cost_multiplier(base, {"lift_speed_factor": 1.0}) == pytest.approx(30.0)
+    assert conv.cost_multiplier(base, {"stiffness_reduction": 1.0}) == pytest.approx(10.0)
+    assert conv.cost_multiplier(base, {"particle_scale": 0.8}) == pytest.approx(0.8 ** -4)
+    assert conv.cost_multiplier(base, {"dt_safety": 0.6}) == pytest.approx(0.5)
+    assert conv.cost_multiplier({**base, "rest_max_time": 2.0}, {"rest_max_time": 4.0}) == 1.0

@@ -76,6 +76,8 @@ CASES = {
                                        "['bending_test']['measured_strength_Pa']"),
     "bending_empty_seed_list": (_set("verification.bending.seeds", []), "['verification']['bending']['seeds']"),
     "bending_without_mat_profile": (_set("bending_profiles", {"paper": {}}), "verification.bending.enabled"),
+    "runtime_of_unknown_profile": (_set("job_runtime_min", {"tiny": 10, "huge": 60}), "job_runtime_min.huge"),
+    "runtime_zero_minutes": (_set("job_runtime_min", {"tiny": 0}), "job_runtime_min"),
 }
 
 
@@ -140,3 +142,8 @@ def test_near_real_convergence_overlay_dry_run(tmp_path):
     stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]
     assert re.search(r"conv_run\s+12\b", stats), stats
     assert "pb_run" not in stats, stats
+    # the lab-speed rung (30x slower lift) gets 30x the candidate's time limit, the base its own
+    limits = {m.group(1): int(m.group(2)) for m in re.finditer(
+        r"output: results/convergence/candidate/(\w+)/101/result.json.*?runtime=(\d+)", res.stdout, re.S)}
+    assert limits == {"base": 10, "lift_speed_factor": 30, "lift_speed_factor_2": 100,
+                      "lift_speed_factor_3": 300}, limits

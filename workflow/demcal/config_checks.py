@@ -89,6 +89,10 @@ def check_consistency(cfg: dict, source="config"):
     prof = cfg.get("profile")
     if prof is not None and prof not in cfg.get("profiles", {}):
         fail("profile", f"{prof!r} is not defined in profiles ({sorted(cfg.get('profiles', {}))})")
+    for name in cfg.get("job_runtime_min") or {}:
+        if name not in cfg.get("profiles", {}):
+            fail(f"job_runtime_min.{name}", f"not a profile (have {sorted(cfg.get('profiles', {}))}): "
+                                            f"name a profile or drop the entry")
     check_stages(cfg, source)
 
 

@@ -80,6 +80,27 @@ def variants(profile_settings: dict, refine_by: dict) -> dict[str, dict]:
     return out
 
 
+# How the cost of one run grows as a knob is refined: cost ~ (base value / refined value)**exponent.
+# Upper bounds of what the tiny ladders measured (README, "Convergence study"): lift factor 30 ->
+# 10 -> 3 cost 2.8x and 3.2x (the lift's simulated time ~ 1/speed), half the dt_safety 1.8x,
+# stiffness 100 -> 1 12x wall (dt ~ k**-0.5), particle_scale 0.8 2.2x (count ~ s**-3, dt ~ s).
+# geometry_scale is not measured: count ~ g**3 and the lift distance ~ g.
+COST_EXPONENT = {"lift_speed_factor": 1.0, "dt_safety": 1.0, "stiffness_reduction": 0.5,
+                 "particle_scale": 4.0, "geometry_scale": -4.0}
+
+
+def cost_multiplier(profile_settings: dict, knobs: dict) -> float:
+    """Factor by which the variant `knobs` of a profile costs more than the profile itself
+    (>= 1 for a refinement; a knob without a cost rule counts as 1): it scales the job's time
+    limit, so that a lab-speed rung is not killed at the base profile's limit on SLURM."""
+    factor = 1.0
+    for knob, value in knobs.items():
+        exponent = COST_EXPONENT.get(knob)
+        if exponent is not None:
+            factor *= (float(profile_settings[knob]) / float(value)) ** exponent
+    return factor
+
+
 def t95(n_pairs: int) -> float:
     """Two-sided 95 % Student quantile for the mean of n_pairs differences."""
     return float(stats.t.ppf(0.975, n_pairs - 1))

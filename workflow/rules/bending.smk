@@ -22,7 +22,7 @@ rule bending_run:
     threads: 1
     resources:
         mem_mb=2000,
-        runtime=60,
+        runtime=job_runtime_min(PROFILE),
     shell:
         "OMP_NUM_THREADS=1 {DEMCAL} bending --config {STUDY_CONFIG} --profile {params.profile} "
         "--seed {wildcards.seed} $(cat {input.sets}) "

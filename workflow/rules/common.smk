@@ -101,8 +101,9 @@ def bbd_seed(wildcards):
 VERIFY_SEEDS = [int(s) for s in config["verification"]["seeds"]]
 
 
-def sim_resources(attempt):
-    return {"mem_mb": 2000, "runtime": 60}
+def job_runtime_min(profile):
+    """Time limit (minutes) of one simulation job at `profile`: config job_runtime_min, else 60."""
+    return int((config.get("job_runtime_min") or {}).get(profile, 60))
 
 
 def path_from_root(p):

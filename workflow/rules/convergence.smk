@@ -48,7 +48,9 @@ rule conv_run:
     threads: 1
     resources:
         mem_mb=4000,
-        runtime=120,
+        # the profile's limit times the variant's cost: a lab-speed rung runs ~30x a factor-30 base
+        runtime=lambda wc: max(1, round(job_runtime_min(wc.cprofile) * conv.cost_multiplier(
+            config["profiles"][wc.cprofile], CONV_VARIANTS[wc.cprofile][wc.variant]))),
     shell:
         "OMP_NUM_THREADS=1 {DEMCAL} repose --config {STUDY_CONFIG} --profile {wildcards.cprofile} "
         "{params.profile_set} --seed {wildcards.seed} "

@@ -33,7 +33,7 @@ rule pb_run:
     threads: 1
     resources:
         mem_mb=2000,
-        runtime=60,
+        runtime=job_runtime_min(PROFILE),
     shell:
         "OMP_NUM_THREADS=1 {DEMCAL} repose --config {STUDY_CONFIG} --profile {params.profile} "
         "--seed {params.seed} {params.sets} --out results/pb/runs/{wildcards.run} > {log} 2>&1"

@@ -18,7 +18,7 @@ rule verify_run:
     threads: 1
     resources:
         mem_mb=2000,
-        runtime=60,
+        runtime=job_runtime_min(PROFILE),
     shell:
         "OMP_NUM_THREADS=1 {DEMCAL} repose --config {STUDY_CONFIG} --profile {params.profile} "
         "--seed {wildcards.seed} $(cat {input.sets}) --out results/verify/runs/{wildcards.seed} > {log} 2>&1"

@@ -177,6 +177,16 @@ properties:
           enum: [keep_pull_off, keep_separation_work]
       additionalProperties: {type: [number, integer, boolean, string]}
 
+  job_runtime_min:
+    description: >-
+      wall-clock limit of one simulation job at a profile, in minutes (resources.runtime of the
+      simulation rules: the SLURM profile passes it as the job's time limit; a convergence variant
+      scales its profile's limit by demcal.convergence.cost_multiplier). A profile not listed gets
+      60. Kept out of profiles so that changing a limit changes no physics hash
+    type: object
+    default: {}
+    additionalProperties: {type: integer, minimum: 1}
+
   convergence:
     description: "`snakemake -j2 convergence`: refine one profile knob at a time, same seeds, judge the shift"
     type: object
