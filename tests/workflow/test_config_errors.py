@@ -147,3 +147,16 @@ def test_near_real_convergence_overlay_dry_run(tmp_path):
         r"output: results/convergence/candidate/(\w+)/101/result.json.*?runtime=(\d+)", res.stdout, re.S)}
     assert limits == {"base": 10, "lift_speed_factor": 30, "lift_speed_factor_2": 100,
                       "lift_speed_factor_3": 300}, limits
+
+
+def test_two_seed_lab_speed_overlay_dry_run(tmp_path):
+    """README's 2-seed lab-speed table comes from this chained overlay: the same 4 lift levels on
+    seeds 101 and 103 only."""
+    res = subprocess.run([str(SNAKEMAKE), "-n", "convergence", "-s", str(ROOT / "Snakefile"),
+                          "--directory", str(tmp_path),
+                          "--configfile", str(ROOT / "config/convergence_near_real_2seeds.yaml")],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]
+    assert re.search(r"conv_run\s+8\b", stats), stats
+    assert "/104/" not in res.stdout
