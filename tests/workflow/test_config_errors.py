@@ -131,15 +131,19 @@ def test_bending_jobs_follow_the_switch(tmp_path, cfgfile, n_bending):
         assert "bending" not in stats, stats
 
 
+def dry_run_convergence(tmp_path, cfgfile):
+    """`snakemake -n convergence` of a shipped overlay: the result and its job-stats block."""
+    res = subprocess.run([str(SNAKEMAKE), "-n", "convergence", "-s", str(ROOT / "Snakefile"),
+                          "--directory", str(tmp_path), "--configfile", str(ROOT / cfgfile)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return res, res.stdout.split("Job stats:")[1].split("\n\n")[0]
+
+
 def test_near_real_convergence_overlay_dry_run(tmp_path):
     """The committed overlay behind README's near-real lift ladder builds its DAG: 4 lift levels
     (factors 30, 10, 3, 1 = the lab speed) x 3 seeds, and nothing of the study."""
-    res = subprocess.run([str(SNAKEMAKE), "-n", "convergence", "-s", str(ROOT / "Snakefile"),
-                          "--directory", str(tmp_path),
-                          "--configfile", str(ROOT / "config/convergence_near_real.yaml")],
-                         capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stdout + res.stderr
-    stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]
+    res, stats = dry_run_convergence(tmp_path, "config/convergence_near_real.yaml")
     assert re.search(r"conv_run\s+12\b", stats), stats
     assert "pb_run" not in stats, stats
     # the lab-speed rung (30x slower lift) gets 30x the candidate's time limit, the base its own
@@ -152,11 +156,6 @@ def test_near_real_convergence_overlay_dry_run(tmp_path):
 def test_two_seed_lab_speed_overlay_dry_run(tmp_path):
     """README's 2-seed lab-speed table comes from this chained overlay: the same 4 lift levels on
     seeds 101 and 103 only."""
-    res = subprocess.run([str(SNAKEMAKE), "-n", "convergence", "-s", str(ROOT / "Snakefile"),
-                          "--directory", str(tmp_path),
-                          "--configfile", str(ROOT / "config/convergence_near_real_2seeds.yaml")],
-                         capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stdout + res.stderr
-    stats = res.stdout.split("Job stats:")[1].split("\n\n")[0]
+    res, stats = dry_run_convergence(tmp_path, "config/convergence_near_real_2seeds.yaml")
     assert re.search(r"conv_run\s+8\b", stats), stats
     assert "/104/" not in res.stdout
