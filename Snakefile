@@ -20,6 +20,7 @@ include: "workflow/rules/verify.smk"
 include: "workflow/rules/bending.smk"
 include: "workflow/rules/reanalysis.smk"
 include: "workflow/rules/convergence.smk"
+include: "workflow/rules/simulation.smk"  # every YADE run: one rule template, after the stages it serves
 include: "workflow/rules/report.smk"
 
 

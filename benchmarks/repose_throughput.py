@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "workflow"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from demcal.config import load_config  # noqa: E402
-from demcal.sim.params import repose_params  # noqa: E402
+from demcal.sim.repose_params import repose_params  # noqa: E402
 from demcal.sim.repose_cli import run_repose  # noqa: E402
 from demcal.sim.yade_runner import run_script  # noqa: E402
 from liggghts_bench import LIGGGHTS, run_liggghts, describe  # noqa: E402

@@ -217,12 +217,12 @@ verification:
     seeds: [1, 2, 3, 4, 5]        # the paper gives one simulated strength; 5 seeds show the spread
 
 reanalysis:                       # `snakemake reanalysis`: the paper's own tables, no simulation
-  pb_runs: tests/data/paper/table2_pb_runs.csv
-  pb_factors: tests/data/paper/table1_pb_factors.csv
-  bbd_runs: tests/data/paper/table5_bbd_runs.csv
-  bbd_factors: tests/data/paper/table4_bbd_factors.csv
+  pb_runs: config/paper/table2_pb_runs.csv
+  pb_factors: config/paper/table1_pb_factors.csv
+  bbd_runs: config/paper/table5_bbd_runs.csv
+  bbd_factors: config/paper/table4_bbd_factors.csv
   drop: [X4, X4X6, X4X9, X4X10, "X4^2", "X6^2"]
   target_deg: 37.36
 
 paper:
-  dir: tests/data/paper           # published tables for the report's side-by-side
+  dir: config/paper           # published tables for the report's side-by-side

@@ -3,7 +3,7 @@
     python3 repose.py PARAMS.json OUTDIR
 
 PARAMS.json holds every parameter, already resolved to SI units and scaled for the fidelity
-profile by the venv (`demcal.sim.params`); nothing physical is set here. Phases:
+profile by the venv (`demcal.sim.repose_params`); nothing is defaulted here. Phases:
   1. fill: particles generated without overlaps in a loose column inside the steel cylinder
   2. settle: gravity packs them until the kinetic-energy ratio falls below the rest threshold
   3. lift: the cylinder rises at the lift speed until its lower rim clears the pile
@@ -41,7 +41,7 @@ def run(params, outdir, log):
     from yade import O, utils
     t_wall = time.time()
     rp, num = params["repose"], params["numerics"]
-    g = float(params.get("gravity", 9.81))
+    g = float(params["gravity"])
     ids, model = prepare(params)
     names = {v: k for k, v in ids.items()}
 
@@ -50,20 +50,20 @@ def run(params, outdir, log):
     radius, fill_h = float(rp["cylinder_radius"]), float(rp["fill_height"])
     solid = math.pi * radius ** 2 * fill_h * float(rp["settled_solid_fraction"])
     mix = params["mix"]
-    counts = species_counts(species, solid, mix["volume_ratio"], mix.get("basis", "solid"),
+    counts = species_counts(species, solid, mix["volume_ratio"], mix["basis"],
                             mix.get("packing_fraction"))
     particles, column_top = fill_cylinder_to_volume(int(params["seed"]), species, counts, radius, 0.0,
-                                                    float(num.get("generation_solid_fraction", 0.3)))
+                                                    float(num["generation_solid_fraction"]))
     log(f"generated {len(particles)} particles {counts} in a {column_top * 1e3:.1f} mm column")
-    wall_id = ids[rp.get("wall_material", "steel")]
+    wall_id = ids[rp["wall_material"]]
     floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=wall_id))
     cyl_height = max(float(rp["cylinder_height"]), 1.05 * column_top)
-    cylinder = build_cylinder(radius, cyl_height, rp.get("cylinder_segments", 24), wall_id)
-    add_particles(particles, ids, num.get("clump_discretization", 12))
+    cylinder = build_cylinder(radius, cyl_height, rp["cylinder_segments"], wall_id)
+    add_particles(particles, ids, num["clump_discretization"])
     watch = model.bodies_needing_update(O.bodies) + [floor] + list(cylinder)
-    wd = Watchdog(g, domain_radius=float(num.get("domain_radius_factor", 20)) * radius,
-                  domain_top=3 * column_top, blowup_factor=float(num.get("blowup_factor", 2.0)),
-                  check_every=int(num.get("check_every", 200)))
+    wd = Watchdog(g, domain_radius=float(num["domain_radius_factor"]) * radius,
+                  domain_top=3 * column_top, blowup_factor=float(num["blowup_factor"]),
+                  check_every=int(num["check_every"]))
     O.engines = standard_engines(model, gravity=(0, 0, -g),
                                  extra_after=model.engines(watch) + [wd.engine()])
     dt = set_time_step(num["dt_safety"])
@@ -72,13 +72,13 @@ def run(params, outdir, log):
     wd.calibrate(d_mean)
     # at rest: at most rest_moving_fraction of the particles move faster than
     # rest_speed_fraction x sqrt(g d), the speed of a fall through a fraction of a diameter
-    v_rest = float(num.get("rest_speed_fraction", 0.05)) * math.sqrt(g * d_mean)
-    moving_max = float(num.get("rest_moving_fraction", 0.01))
+    v_rest = float(num["rest_speed_fraction"]) * math.sqrt(g * d_mean)
+    moving_max = float(num["rest_moving_fraction"])
     at_rest = lambda: wd.moving_fraction(v_rest) <= moving_max
     log(f"dt = {dt:.3e} s ({num['dt_safety']} x P-wave), {len(spheres)} spheres, "
         f"{len(dynamic_bodies())} particles")
 
-    progress_every_s = float(num.get("progress_log_every_s", 60.0))
+    progress_every_s = float(num["progress_log_every_s"])
 
     def phase(name, condition, max_time, min_time=0.0, fail_if_capped=True):
         t0 = O.time
@@ -104,15 +104,15 @@ def run(params, outdir, log):
 
     # 2. settle
     t_settle = phase("settle", at_rest,
-                     float(num["settle_max_time"]), min_time=float(num.get("settle_min_time", 0.05)))
+                     float(num["settle_max_time"]), min_time=float(num["settle_min_time"]))
     if "benchmark_steps" in num:   # benchmarks/repose_throughput.py: time engine variants here
         from demcal_yade.throughput import measure
         from demcal_yade.timed_state import write_timed_state
         # the state every variant starts from, for the LIGGGHTS comparison (benchmarks/)
         write_timed_state(os.path.join(outdir, "timed_state.json"), params, names, {
-            "floor_z_m": 0.0, "wall_material": rp.get("wall_material", "steel"),
+            "floor_z_m": 0.0, "wall_material": rp["wall_material"],
             "cylinder": {"radius_m": radius, "bottom_z_m": 0.0, "height_m": cyl_height,
-                         "segments": int(rp.get("cylinder_segments", 24)), "lifted": False,
+                         "segments": int(rp["cylinder_segments"]), "lifted": False,
                          "vel_m_s": [float(c) for c in O.bodies[cylinder[0]].state.vel]},
         }, int(num["benchmark_steps"]))
         write_json_atomic(os.path.join(outdir, "throughput.json"),
@@ -132,7 +132,7 @@ def run(params, outdir, log):
         O.bodies[fid].state.vel = (0, 0, 0)
     # 4. rest
     t_rest = phase("rest", at_rest, float(num["rest_max_time"]),
-                   min_time=float(num.get("rest_min_time", 0.05)))
+                   min_time=float(num["rest_min_time"]))
 
     rows = sphere_rows(names)
     write_csv_atomic(os.path.join(outdir, "particles.csv"), PARTICLE_COLUMNS, rows)

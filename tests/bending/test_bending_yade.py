@@ -130,7 +130,7 @@ def test_mat_breaks_in_bending_with_a_clear_peak(runs):
 
 
 def test_cli_compares_with_a_measured_curve(runs):
-    from demcal.bending_compare import compare_files
+    from demcal.bending.compare import compare_files
     _, res = runs["base"]
     cur = res["comparison"]["curve"]
     again = compare_files(runs["root"] / "base" / "bending.csv", runs["root"] / "measured.csv").to_dict()

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from demcal.bending_compare import (common_grid, compare_curves, compare_files, compare_peak,
+from demcal.bending.compare import (common_grid, compare_curves, compare_files, compare_peak,
                                     peak_error, r2_on_grid)
 
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from demcal.bending_summary import NO_CURVE_REASON, mean_curve, summarize
+from demcal.bending.summary import NO_CURVE_REASON, mean_curve, summarize
 
 
 def _run(seed, peak, d_max=2e-3):
@@ -60,7 +60,7 @@ def test_mean_curve_covers_the_common_range_only():
 
 
 def test_study_summary_states_the_fit_and_the_paper_value():
-    from demcal.report_summary import bending_sentence, why_bending
+    from demcal.report.summary import bending_sentence, why_bending
     s = summarize([_run(1, 50_000.0), _run(2, 40_000.0)], 51_009.0, 50_300.0, profile="tiny")
     line = bending_sentence(s)
     assert "45,000" in line and "51,009" in line and "50,300" in line and "not computed" in line

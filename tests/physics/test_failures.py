@@ -11,7 +11,7 @@ import pytest
 
 from demcal.config import load_config
 from demcal.sim import yade_runner
-from demcal.sim.params import repose_params
+from demcal.sim.repose_params import repose_params
 from yade_helpers import requires_yade
 
 pytestmark = [pytest.mark.yade, requires_yade]

@@ -10,7 +10,7 @@ import pytest
 
 from demcal.config import load_config
 from demcal.sim import yade_runner
-from demcal.sim.params import _common
+from demcal.sim.scaling import resolved_profile, scaled_model
 
 
 def yade_importable() -> bool:
@@ -29,7 +29,7 @@ requires_yade = pytest.mark.skipif(not yade_importable(), reason="YADE (Debian p
 def probe_params(kind: str, pair: str, **probe) -> dict:
     """The default study's materials, pairs and contact model at full stiffness, plus a probe."""
     cfg = load_config()
-    _, params = _common(cfg, "paper", seed=0, levels={})
+    params = scaled_model(cfg, resolved_profile(cfg, "paper"), "paper", seed=0, levels={})
     params["contact_model"]["pair_update_period"] = 1
     params["probe"] = {"kind": kind, "pair": pair, "radius": 2.5e-3, "speed": 0.1,
                        "pull_speed": 2e-5, "press_overlap": 0.005, "dt_safety": 0.2, **probe}

@@ -27,7 +27,7 @@ def bbd():
 @pytest.fixture(scope="session")
 def reanalysis(tmp_path_factory):
     """One full `reanalyze` run over the paper's data (with the paper's drop list and target)."""
-    from demcal.reanalyze import reanalyze
+    from demcal.stats.reanalysis import reanalyze
     out = tmp_path_factory.mktemp("reanalysis")
     result = reanalyze(pb_runs=PAPER / "table2_pb_runs.csv", pb_factors=PAPER / "table1_pb_factors.csv",
                        bbd_runs=PAPER / "table5_bbd_runs.csv", bbd_factors=PAPER / "table4_bbd_factors.csv",

@@ -3,11 +3,12 @@ digit' comparison (a module of its own so no test imports conftest by name)."""
 from __future__ import annotations
 
 from decimal import Decimal
-from pathlib import Path
 
 import pandas as pd
 
-PAPER = Path(__file__).resolve().parents[1] / "data" / "paper"
+from demcal.paths import PAPER_DIR
+
+PAPER = PAPER_DIR
 RESPONSE = "repose_angle_deg"
 PAPER_DROP = "X4,X4X6,X4X9,X4X10,X4^2,X6^2"
 

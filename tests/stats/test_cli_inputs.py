@@ -114,15 +114,3 @@ def test_bbd_level_not_on_the_grid(tmp_path, capsys):
     runs = _bbd_runs_with(tmp_path, "3,-1,1,0,0,43.23", "3,-1,0.5,0,0,43.23")
     rc, err = _run(capsys, "--bbd-runs", runs, "--bbd-factors", BBD_F, "--out", tmp_path / "o")
     assert rc == 2 and "runs.csv" in err and "Box-Behnken" in err and "X6" in err
-
-
-def test_snakemake_entry_point(tmp_path):
-    from types import SimpleNamespace
-
-    from demcal.reanalyze import from_snakemake
-    smk = SimpleNamespace(
-        input=SimpleNamespace(bbd_runs=str(PAPER / "table5_bbd_runs.csv"), bbd_factors=str(BBD_F)),
-        params=SimpleNamespace(drop="X4,X4X6,X4X9,X4X10,X4^2,X6^2", target=37.36),
-        output=SimpleNamespace(dir=str(tmp_path / "re")))
-    result = from_snakemake(smk)
-    assert (tmp_path / "re" / "optimum_solutions.csv").exists() and not result["solutions"].empty

@@ -3,7 +3,8 @@ import pytest
 
 from demcal.config import load_config
 from demcal.errors import UserError
-from demcal.sim.params import repose_params, with_profile_overrides
+from demcal.sim.options import with_profile_overrides
+from demcal.sim.repose_params import repose_params
 
 
 def test_override_reaches_the_yade_parameters_and_leaves_the_config_alone():

@@ -13,7 +13,7 @@ from demcal.errors import UserError
 
 # name -> (module, one-line help)
 SUBCOMMANDS = {
-    "reanalyze": ("demcal.reanalyze", "analyse PB / BBD runs you already have (no simulation)"),
+    "reanalyze": ("demcal.stats.reanalyze_cli", "analyse PB / BBD runs you already have (no simulation)"),
     "repose": ("demcal.sim.repose_cli", "one cylinder-lifting angle-of-repose run in YADE"),
     "bending": ("demcal.sim.bending_cli", "compress a substrate mat and break it in 3-point bending"),
 }

@@ -1,32 +1,7 @@
-# Bending verification (paper's second check): `demcal bending` at the calibrated optimum (the same
-# set_args.txt as verify_run) for each of verification.bending.seeds, then one summary.
+# Bending verification (paper's second check): `demcal bending` at the calibrated optimum (bending_run:
+# simulation.smk, the same optimum.json as verify_run) for each of verification.bending.seeds, then one summary.
 # Off (no jobs) when verification.bending.enabled is false, e.g. for a sand that forms no mat.
 # The measured curve is read by the summary only: adding or changing it reruns no simulation.
-
-
-rule bending_run:
-    input:
-        yade=YADE_SOURCES,
-        sets="results/optimum/set_args.txt",
-    output:
-        result="results/bending/runs/{seed}/result.json",
-        curve="results/bending/runs/{seed}/bending.csv",
-        mat="results/bending/runs/{seed}/mat.png",
-    params:
-        physics=BENDING_PHYSICS,
-        profile=PROFILE,
-    log:
-        "logs/bending/run_{seed}.log",
-    benchmark:
-        "results/benchmarks/bending/run_{seed}.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=job_runtime_min(PROFILE),
-    shell:
-        "OMP_NUM_THREADS=1 {DEMCAL} bending --config {STUDY_CONFIG} --profile {params.profile} "
-        "--seed {wildcards.seed} $(cat {input.sets}) "
-        "--out results/bending/runs/{wildcards.seed} > {log} 2>&1"
 
 
 rule bending_summary:

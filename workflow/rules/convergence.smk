@@ -32,31 +32,6 @@ rule convergence:
         "results/convergence/table.md",
 
 
-rule conv_run:
-    input:
-        yade=YADE_SOURCES,
-    output:
-        result="results/convergence/{cprofile}/{variant}/{seed}/result.json",
-        pile="results/convergence/{cprofile}/{variant}/{seed}/pile.png",
-    params:
-        physics=lambda wc: wd.physics_hash(config, wc.cprofile),
-        profile_set=conv_profile_set,
-    log:
-        "logs/convergence/{cprofile}/{variant}/{seed}.log",
-    benchmark:
-        "results/benchmarks/convergence/{cprofile}/{variant}/{seed}.tsv"
-    threads: 1
-    resources:
-        mem_mb=4000,
-        # the profile's limit times the variant's cost: a lab-speed rung runs ~30x a factor-30 base
-        runtime=lambda wc: max(1, round(job_runtime_min(wc.cprofile) * conv.cost_multiplier(
-            config["profiles"][wc.cprofile], CONV_VARIANTS[wc.cprofile][wc.variant]))),
-    shell:
-        "OMP_NUM_THREADS=1 {DEMCAL} repose --config {STUDY_CONFIG} --profile {wildcards.cprofile} "
-        "{params.profile_set} --seed {wildcards.seed} "
-        "--out results/convergence/{wildcards.cprofile}/{wildcards.variant}/{wildcards.seed} > {log} 2>&1"
-
-
 rule conv_table:
     input:
         results=CONV_RUNS,

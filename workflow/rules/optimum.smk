@@ -1,4 +1,5 @@
-# Choose one of the target-hitting optima (config optimisation.choose) and list the alternatives.
+# Choose one of the target-hitting optima (config optimisation.choose) and list the alternatives;
+# the verification runs read its levels from optimum.json.
 
 
 rule optimum:
@@ -8,7 +9,6 @@ rule optimum:
         note="results/optimum/optimum_note.txt",
     output:
         optimum="results/optimum/optimum.json",
-        sets="results/optimum/set_args.txt",
         table=report("results/optimum/solutions.csv", caption="../report/optimum.rst", category="4. Optimum"),
         table_md="results/optimum/solutions.md",
     params:

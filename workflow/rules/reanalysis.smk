@@ -3,10 +3,10 @@
 
 rule reanalysis:
     input:
-        pb_runs=path_from_root(config["reanalysis"]["pb_runs"]),
-        pb_factors=path_from_root(config["reanalysis"]["pb_factors"]),
-        bbd_runs=path_from_root(config["reanalysis"]["bbd_runs"]),
-        bbd_factors=path_from_root(config["reanalysis"]["bbd_factors"]),
+        pb_runs=str(from_root(config["reanalysis"]["pb_runs"])),
+        pb_factors=str(from_root(config["reanalysis"]["pb_factors"])),
+        bbd_runs=str(from_root(config["reanalysis"]["bbd_runs"])),
+        bbd_factors=str(from_root(config["reanalysis"]["bbd_factors"])),
     output:
         significance=report("results/reanalysis/pb_significance.csv", caption="../report/reanalysis.rst", category="7. Reanalysis of the paper's tables"),
         pareto=report("results/reanalysis/pb_pareto.png", caption="../report/reanalysis.rst", category="7. Reanalysis of the paper's tables"),

@@ -18,7 +18,7 @@ rule study_summary:
         comparison="results/comparison_with_paper.csv",
         md="results/summary.md",
     params:
-        paper_dir=path_from_root(config["paper"]["dir"]) if config["paper"].get("dir") else None,
+        paper_dir=str(from_root(config["paper"]["dir"])) if config["paper"].get("dir") else None,
         study=config["study"],
         profile=PROFILE,
         screening=config["screening"],

@@ -1,4 +1,4 @@
-# Box-Behnken design on the chosen factors (others at baseline), its runs, the full and reduced
+# Box-Behnken design on the chosen factors (others at baseline), its runs (bbd_run: simulation.smk), the full and reduced
 # quadratic models, ANOVA, diagnostics and response surfaces.
 
 # from_screening: true makes the BBD wait for the screening checkpoint (its factors are the
@@ -15,36 +15,11 @@ rule bbd_setup:
     params:
         stage="bbd",
         names=lambda wc: bbd_names(),
-        tables=lambda wc: wd.stage_digest(config, "bbd", bbd_names()),  # rerun when they change
+        tables=lambda wc: stage_digest(config, "bbd", bbd_names()),  # rerun when they change
     log:
         "logs/bbd/setup.log",
     script:
         "../scripts/stage_setup.py"
-
-
-rule bbd_run:
-    input:
-        yade=YADE_SOURCES,
-        screen=SCREEN_INPUT,
-    output:
-        result="results/bbd/runs/{run}/result.json",
-        pile="results/bbd/runs/{run}/pile.png",
-    params:
-        seed=bbd_seed,
-        sets=bbd_set_args,
-        physics=PHYSICS,
-        profile=PROFILE,
-    log:
-        "logs/bbd/run_{run}.log",
-    benchmark:
-        "results/benchmarks/bbd/run_{run}.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=job_runtime_min(PROFILE),
-    shell:
-        "OMP_NUM_THREADS=1 {DEMCAL} repose --config {STUDY_CONFIG} --profile {params.profile} "
-        "--seed {params.seed} {params.sets} --out results/bbd/runs/{wildcards.run} > {log} 2>&1"
 
 
 rule bbd_collect:
@@ -55,8 +30,8 @@ rule bbd_collect:
     output:
         runs="results/bbd/runs.csv",
         detail="results/bbd/runs_detail.csv",
-        table5=report("results/bbd/table5_bbd_runs.csv", caption="../report/table5.rst", category="3. Response surface (BBD)"),
-        table5_md="results/bbd/table5_bbd_runs.md",
+        table=report("results/bbd/table5_bbd_runs.csv", caption="../report/table5.rst", category="3. Response surface (BBD)"),
+        table_md="results/bbd/table5_bbd_runs.md",
     params:
         measure=MEASURE,
         response=RESPONSE,

@@ -1,4 +1,4 @@
-# Plackett-Burman screen: one YADE repose run per design point, then the significance analysis.
+# Plackett-Burman screen: the design, its runs collected (pb_run: simulation.smk), the significance analysis.
 
 
 rule pb_setup:
@@ -8,35 +8,11 @@ rule pb_setup:
     params:
         stage="pb",
         names=PB_NAMES,
-        tables=wd.stage_digest(config, "pb", PB_NAMES),  # rerun when they change
+        tables=stage_digest(config, "pb", PB_NAMES),  # rerun when they change
     log:
         "logs/pb/setup.log",
     script:
         "../scripts/stage_setup.py"
-
-
-rule pb_run:
-    input:
-        yade=YADE_SOURCES,
-    output:
-        result="results/pb/runs/{run}/result.json",
-        pile="results/pb/runs/{run}/pile.png",
-    params:
-        seed=pb_seed,
-        sets=pb_set_args,
-        physics=PHYSICS,
-        profile=PROFILE,
-    log:
-        "logs/pb/run_{run}.log",
-    benchmark:
-        "results/benchmarks/pb/run_{run}.tsv"
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=job_runtime_min(PROFILE),
-    shell:
-        "OMP_NUM_THREADS=1 {DEMCAL} repose --config {STUDY_CONFIG} --profile {params.profile} "
-        "--seed {params.seed} {params.sets} --out results/pb/runs/{wildcards.run} > {log} 2>&1"
 
 
 rule pb_collect:
@@ -47,8 +23,8 @@ rule pb_collect:
     output:
         runs="results/pb/runs.csv",
         detail="results/pb/runs_detail.csv",
-        table2=report("results/pb/table2_pb_runs.csv", caption="../report/table2.rst", category="2. Screening (PB)"),
-        table2_md="results/pb/table2_pb_runs.md",
+        table=report("results/pb/table2_pb_runs.csv", caption="../report/table2.rst", category="2. Screening (PB)"),
+        table_md="results/pb/table2_pb_runs.md",
     params:
         measure=MEASURE,
         response=RESPONSE,

@@ -2,8 +2,10 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   demcal study configuration (config/config.yaml). Every section rejects unknown keys so that a
   typo stops the workflow before any job; defaults given here are filled in by
-  snakemake.utils.validate. Cross-field rules (pairs, factor references, ranges) live in
-  workflow/demcal/config_checks.py.
+  snakemake.utils.validate (and by demcal.config for the CLI). Profile knobs carry theirs as
+  `x-run-default`: applied when a run's parameters are resolved, not filled into the config, so
+  an unchanged profile keeps its physics hash. Cross-field rules (pairs, factor references,
+  ranges) live in workflow/demcal/config/checks.py. Every key is documented in config/README.md.
 type: object
 additionalProperties: false
 required: [study, materials, particles, mix, contact, factors, repose_test, profiles]
@@ -11,7 +13,13 @@ required: [study, materials, particles, mix, contact, factors, repose_test, prof
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
-  factor_id: {type: string, pattern: "^X[0-9]+$"}
+  factor_id:
+    description: >-
+      any identifier (X9, mu_s_RRS, fs); not a concatenation of X-numbered names such as X1X2,
+      which would read as the legacy interaction notation
+    type: string
+    pattern: "^[A-Za-z][A-Za-z0-9_]*$"
+    not: {pattern: "^(X[0-9]+){2,}$"}
   factor_list:
     type: array
     items: {$ref: "#/$defs/factor_id"}
@@ -24,6 +32,62 @@ $defs:
     properties:
       low: {type: number}
       high: {type: number}
+
+  repose_profile:
+    type: object
+    additionalProperties: false
+    required: [dt_safety, settle_max_time, rest_max_time]
+    properties:
+      particle_scale: {$ref: "#/$defs/positive", x-run-default: 1.0, description: "every particle length x s (coarse graining); surface energy x s^2"}
+      geometry_scale: {$ref: "#/$defs/positive", x-run-default: 1.0, description: "cylinder diameter, height and fill x g"}
+      stiffness_reduction: {type: number, minimum: 1, x-run-default: 1.0, description: "particle Young's moduli / k"}
+      lift_speed_factor: {$ref: "#/$defs/positive", x-run-default: 1.0, description: "lift speed x f"}
+      adhesion_under_stiffness_reduction:
+        description: >-
+          what the profile's stiffness_reduction k keeps of the JKR adhesion: keep_pull_off
+          (surface energy unchanged: the pull-off force and Bond number stay, the separation work
+          grows as k^(2/3)) or keep_separation_work (surface energy x k^(-2/5), Washino et al. 2018)
+        enum: [keep_pull_off, keep_separation_work]
+        x-run-default: keep_pull_off
+      dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1, description: "time step as a fraction of the P-wave step"}
+      settle_max_time: {$ref: "#/$defs/positive", description: "s simulated, at most, for the poured sample to come to rest"}
+      rest_max_time: {$ref: "#/$defs/positive", description: "s simulated, at most, for the pile to come to rest after the lift"}
+      settle_min_time: {$ref: "#/$defs/nonneg", x-run-default: 0.05, description: s simulated before rest is tested}
+      rest_min_time: {$ref: "#/$defs/nonneg", x-run-default: 0.05, description: s simulated before rest is tested}
+      rest_speed_fraction: {$ref: "#/$defs/positive", x-run-default: 0.05, description: "at rest: slower than this x sqrt(g d)"}
+      rest_moving_fraction: {type: number, minimum: 0, maximum: 1, x-run-default: 0.01, description: "at rest: at most this share of particles faster"}
+      check_every: {type: integer, minimum: 1, x-run-default: 200, description: steps between watchdog and rest checks}
+      progress_log_every_s: {$ref: "#/$defs/positive", x-run-default: 60.0, description: wall seconds between progress lines of a long phase}
+      generation_solid_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.74, x-run-default: 0.3, description: solid fraction of the loose generated column}
+      clump_discretization: {type: integer, minimum: 0, x-run-default: 12, description: "YADE appendClumped discretization (mass of overlapping members)"}
+      domain_radius_factor: {$ref: "#/$defs/positive", x-run-default: 20.0, description: "a particle beyond this x cylinder radius has left the domain"}
+      blowup_factor: {$ref: "#/$defs/positive", x-run-default: 2.0, description: "kinetic energy above this x the potential energy released is a blow-up"}
+  bending_profile:
+    type: object
+    additionalProperties: false
+    required: [hold_time, eject_time, settle_time, unload_rest_time, dt_safety, newton_damping]
+    properties:
+      particle_scale: {$ref: "#/$defs/positive", description: "overrides profiles.NAME.particle_scale for the mat"}
+      stiffness_reduction: {type: number, minimum: 1, description: "overrides profiles.NAME.stiffness_reduction for the mat"}
+      adhesion_under_stiffness_reduction: {enum: [keep_pull_off, keep_separation_work]}
+      bonded_stiffness_reduction: {type: number, minimum: 1, description: "particle moduli / this from the bonding on (absent: the compaction's k)"}
+      geometry_scale: {$ref: "#/$defs/positive", x-run-default: 1.0, description: "mould, fill, span and pin radii x g"}
+      ram_speed_factor: {$ref: "#/$defs/positive", x-run-default: 1.0}
+      loading_speed_factor: {$ref: "#/$defs/positive", x-run-default: 1.0}
+      hold_time: {$ref: "#/$defs/nonneg", description: s simulated}
+      eject_time: {$ref: "#/$defs/positive", description: s simulated}
+      settle_time: {$ref: "#/$defs/positive", description: s simulated}
+      unload_rest_time: {$ref: "#/$defs/nonneg", description: s simulated}
+      dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1}
+      newton_damping: {type: number, minimum: 0, exclusiveMaximum: 1}
+      check_every: {type: integer, minimum: 1, x-run-default: 20}
+      record_every: {type: integer, minimum: 1, x-run-default: 20}
+      smoothing_window: {type: integer, minimum: 1, x-run-default: 5}
+      generation_solid_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.74, x-run-default: 0.3}
+      clump_discretization: {type: integer, minimum: 0, x-run-default: 12}
+      domain_radius_factor: {$ref: "#/$defs/positive", x-run-default: 3.0, description: "x half the mould diagonal"}
+      blowup_factor: {$ref: "#/$defs/positive", x-run-default: 2.0}
+      unload_free_force_fraction: {$ref: "#/$defs/positive", x-run-default: 1.0e-3, description: "the ram is free below this x max force"}
 
 properties:
   extends:
@@ -153,29 +217,10 @@ properties:
   profile: {type: string, default: standard}
 
   profiles:
+    description: fidelity profiles of the repose test, by name (keys in $defs/repose_profile)
     type: object
     minProperties: 1
-    additionalProperties:
-      type: object
-      description: fidelity profile; the keys below are checked, further numeric knobs pass to the YADE script
-      properties:
-        particle_scale: {$ref: "#/$defs/positive"}
-        geometry_scale: {$ref: "#/$defs/positive"}
-        stiffness_reduction: {type: number, minimum: 1}
-        lift_speed_factor: {$ref: "#/$defs/positive"}
-        dt_safety: {type: number, exclusiveMinimum: 0, maximum: 1}
-        settle_max_time: {$ref: "#/$defs/positive"}
-        rest_max_time: {$ref: "#/$defs/positive"}
-        rest_kinetic_ratio: {$ref: "#/$defs/positive"}
-        adhesion_under_stiffness_reduction:
-          description: >-
-            what the profile's stiffness_reduction k keeps of the JKR adhesion: keep_pull_off
-            (surface energy unchanged: the pull-off force and Bond number stay, the separation work
-            grows as k^(2/3)) or keep_separation_work (surface energy x k^(-2/5), Washino et al.
-            2018). Absent means keep_pull_off (demcal.sim.params; no schema default, so that
-            profiles written before the option keep their physics hash and their finished runs)
-          enum: [keep_pull_off, keep_separation_work]
-      additionalProperties: {type: [number, integer, boolean, string]}
+    additionalProperties: {$ref: "#/$defs/repose_profile"}
 
   job_runtime_min:
     description: >-
@@ -219,14 +264,47 @@ properties:
         default: {particle_scale: 0.8, dt_safety: 0.5, stiffness_reduction: 0.3, lift_speed_factor: 0.3}
 
   bending_test:
-    description: compressed-mat three-point bending verification (keys documented in docs/bending.md)
+    description: compressed-mat three-point bending verification (docs/bending.md)
     type: object
+    additionalProperties: false
+    required: [lab_mould_length, lab_mould_width, max_force, ram_speed, hold_time, mould_length,
+               mould_width, fill_height, span, support_radius, pin_radius, loading_speed, bonds]
     properties:
-      max_force: {$ref: "#/$defs/positive"}
-      ram_speed: {$ref: "#/$defs/positive"}
-      hold_time: {type: number, minimum: 0}
-      span: {$ref: "#/$defs/positive"}
-      loading_speed: {$ref: "#/$defs/positive"}
+      lab_mould_length: {$ref: "#/$defs/positive", description: "m, the lab mould the max_force acts on"}
+      lab_mould_width: {$ref: "#/$defs/positive", description: m}
+      max_force: {$ref: "#/$defs/positive", description: "N on the lab mould"}
+      ram_speed: {$ref: "#/$defs/positive", description: "m/s; unloading at the same speed"}
+      hold_time: {type: number, minimum: 0, description: "s in the lab (simulated: bending_profiles.*.hold_time)"}
+      pressure_follows_stiffness:
+        description: press at lab pressure / stiffness_reduction (the same p/E*, hence the same compaction strain)
+        type: boolean
+        default: true
+      mould_length: {$ref: "#/$defs/positive", description: "m, specimen mould along the span"}
+      mould_width: {$ref: "#/$defs/positive", description: m}
+      fill_height: {$ref: "#/$defs/positive", description: "m, settled loose fill before pressing"}
+      settled_solid_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.74, default: 0.5}
+      wall_material: {type: string, default: steel}
+      span: {$ref: "#/$defs/positive", description: "m, between the support pin axes"}
+      support_radius: {$ref: "#/$defs/positive", description: m}
+      pin_radius: {$ref: "#/$defs/positive", description: "m, loading pin"}
+      pin_segments: {type: integer, minimum: 6, default: 24}
+      pin_gap_factor: {$ref: "#/$defs/nonneg", default: 0.05, description: "start gap floor-supports and pin-mat, x mean diameter"}
+      floor_clearance_factor: {$ref: "#/$defs/nonneg", default: 1.0, description: "catch floor below the supports, x mat thickness under load"}
+      loading_speed: {$ref: "#/$defs/positive", description: m/s}
+      stop_drop_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.3}
+      post_peak_travel_factor: {$ref: "#/$defs/positive", default: 0.1}
+      max_deflection_factor: {$ref: "#/$defs/positive", default: 0.6}
+      bonds:
+        description: compaction bonds (contact mechanism compaction_bonds)
+        type: object
+        additionalProperties: false
+        required: [bond_factor, force_factor, shear_ratio]
+        properties:
+          bond_factor: {$ref: "#/$defs/nonneg"}
+          force_factor: {$ref: "#/$defs/nonneg"}
+          shear_ratio: {$ref: "#/$defs/nonneg"}
+          plastic_fraction: {type: number, minimum: 0, maximum: 1, default: 1.0}
+          reach: {type: number, minimum: 1, default: 1.0}
       measured_strength_Pa:
         description: measured bending strength (Pa) the verification compares with; null = none
         anyOf: [{$ref: "#/$defs/positive"}, {type: "null"}]
@@ -238,11 +316,10 @@ properties:
         description: CSV (displacement_m, stress_Pa) of a measured curve for R2; null = peak only
         type: [string, "null"]
         default: null
-      bonds: {type: object}
   bending_profiles:
-    description: per-profile numerics of the bending sequence (docs/bending.md)
+    description: fidelity profiles of the mat sequence, by name (keys in $defs/bending_profile)
     type: object
-    additionalProperties: {type: object}
+    additionalProperties: {$ref: "#/$defs/bending_profile"}
 
   screening:
     type: object
@@ -279,7 +356,8 @@ properties:
       drop:
         type: array
         minItems: 1
-        items: {type: string, pattern: "^X[0-9]+(X[0-9]+|\\^2)?$"}
+        items: {type: string}
+        description: model terms to drop (a, a:b, a^2; X-numbered factors also X4X6), checked against the factors
       alpha_out: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
       seed_base: {$ref: "#/$defs/seed", default: 2000}
 
@@ -331,10 +409,10 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      pb_runs: {type: string, default: tests/data/paper/table2_pb_runs.csv}
-      pb_factors: {type: string, default: tests/data/paper/table1_pb_factors.csv}
-      bbd_runs: {type: string, default: tests/data/paper/table5_bbd_runs.csv}
-      bbd_factors: {type: string, default: tests/data/paper/table4_bbd_factors.csv}
+      pb_runs: {type: string, default: config/paper/table2_pb_runs.csv}
+      pb_factors: {type: string, default: config/paper/table1_pb_factors.csv}
+      bbd_runs: {type: string, default: config/paper/table5_bbd_runs.csv}
+      bbd_factors: {type: string, default: config/paper/table4_bbd_factors.csv}
       drop:
         type: array
         items: {type: string}
@@ -342,7 +420,7 @@ properties:
       target_deg: {type: number, default: 37.36}
 
   paper:
-    description: published numbers to compare with in the report (tests/data/paper layout)
+    description: published numbers to compare with in the report (config/paper layout)
     type: object
     additionalProperties: false
     default: {}

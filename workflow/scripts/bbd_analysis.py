@@ -1,12 +1,11 @@
 # Full and reduced quadratic models, ANOVA (paper Tables 6, 7), diagnostics, surfaces, optimisation.
-import sys; sys.path.insert(0, __import__("os").path.dirname(__file__))  # noqa: E702
 import shutil
 from pathlib import Path
 
 import pandas as pd
-from _log import to_log
-from demcal.reanalyze import reanalyze
-from demcal.workflow_tables import paper_table
+from demcal.report.tables import paper_table
+from demcal.rule_log import to_log
+from demcal.stats.reanalysis import reanalyze
 
 smk = snakemake  # noqa: F821
 to_log(smk)

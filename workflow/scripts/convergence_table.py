@@ -1,15 +1,12 @@
 # results/convergence/: per-run rows, the shift table, verdicts, and a figure of mean +- sd.
-import sys; sys.path.insert(0, __import__("os").path.dirname(__file__))  # noqa: E702
 import json
 from pathlib import Path
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
-from _log import to_log  # noqa: E402
-from demcal import convergence as conv  # noqa: E402
-from demcal.workflow_tables import load_result  # noqa: E402
+import pandas as pd
+from demcal import convergence as conv
+from demcal.convergence.figures import convergence_figure
+from demcal.files import load_result
+from demcal.rule_log import to_log
 
 smk = snakemake  # noqa: F821
 to_log(smk)
@@ -37,15 +34,4 @@ Path(smk.output.summary).write_text(json.dumps(
     {"measure": smk.params.measure, "tolerance_deg": smk.params.tolerance, "verdicts": verdicts,
      "rows": json.loads(table.to_json(orient="records")),
      "ladders": json.loads(ladders.to_json(orient="records"))}, indent=2))
-
-fig, ax = plt.subplots(figsize=(7, 4))
-labels = [f"{r.profile}\n{r.variant}" for r in table.itertuples()]
-ax.errorbar(range(len(table)), table.mean_angle_deg, yerr=table.sd_angle_deg, fmt="o", capsize=4)
-for i, r in enumerate(table.itertuples()):
-    pts = runs[(runs.profile == r.profile) & (runs.variant == r.variant)].angle_deg
-    ax.plot([i] * len(pts), pts, "x", color="0.5")
-ax.set_xticks(range(len(table)), labels, fontsize=8)
-ax.set_ylabel(f"angle of repose, {smk.params.measure} (deg)")
-ax.set_title(f"one knob refined at a time; mean +- sd over {len(set(runs.seed))} seeds (x: runs)")
-fig.tight_layout()
-fig.savefig(smk.output.figure, dpi=120)
+convergence_figure(table, runs, smk.params.measure, smk.output.figure)

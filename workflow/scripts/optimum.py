@@ -1,12 +1,11 @@
-# Pick the optimum to verify (optimisation.choose) and write its --set options.
-import sys; sys.path.insert(0, __import__("os").path.dirname(__file__))  # noqa: E702
+# Pick the optimum to verify (optimisation.choose): optimum.json, which the verification runs read.
 import json
 from pathlib import Path
 
 import pandas as pd
-from _log import to_log
-from demcal import workflow_design as wd
-from demcal.workflow_tables import choose_optimum, paper_table
+from demcal.report.tables import paper_table
+from demcal.rule_log import to_log
+from demcal.stats.optimum import choose_optimum
 
 smk = snakemake  # noqa: F821
 to_log(smk)
@@ -26,5 +25,4 @@ Path(smk.output.optimum).write_text(json.dumps({
     "distance_to_center": float(best["distance_to_center"]), "rule": smk.params.choose,
     "n_solutions": int(len(sol)), "target_deg": float(smk.params.target),
     "note": Path(smk.input.note).read_text().strip()}, indent=2))
-Path(smk.output.sets).write_text(wd.set_args(calibrated) + "\n")
 print(json.dumps(calibrated))

@@ -1,9 +1,8 @@
-# demcal.reanalyze on existing run tables (default: the paper's Tables 1, 2, 4, 5).
-import sys; sys.path.insert(0, __import__("os").path.dirname(__file__))  # noqa: E702
+# The statistics on existing run tables (default: the paper's Tables 1, 2, 4, 5).
 from pathlib import Path
 
-from _log import to_log
-from demcal.reanalyze import reanalyze
+from demcal.rule_log import to_log
+from demcal.stats.reanalysis import reanalyze
 
 smk = snakemake  # noqa: F821
 to_log(smk)

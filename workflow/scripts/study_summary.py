@@ -1,9 +1,8 @@
 # The report's study summary (HTML + Markdown) and the comparison table with the paper.
-import sys; sys.path.insert(0, __import__("os").path.dirname(__file__))  # noqa: E702
 from pathlib import Path
 
-from _log import to_log
-from demcal import report_summary as rs
+from demcal.report import summary as rs
+from demcal.rule_log import to_log
 
 smk = snakemake  # noqa: F821
 to_log(smk)

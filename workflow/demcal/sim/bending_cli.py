@@ -13,13 +13,11 @@ import shutil
 import time
 from pathlib import Path
 
-from demcal.config import load_config
-from demcal.results_io import write_json_atomic
-from demcal.sim.params import bending_params, parse_set_options
-from demcal.sim.run_arguments import add_run_selection
+from demcal.files import write_json_atomic
+from demcal.paths import from_root
+from demcal.sim.bending_params import bending_params
+from demcal.sim.options import add_run_selection, run_config, selected_run
 from demcal.sim.yade_runner import SimulationError, run_script
-
-ROOT = Path(__file__).resolve().parents[3]
 
 
 def add_arguments(p):
@@ -28,45 +26,12 @@ def add_arguments(p):
                    help="override bending_test.bonds.bond_factor (bond strength multiplier)")
     p.add_argument("--measured-curve", default=None,
                    help="CSV (displacement_m, stress_Pa) to compare with; default bending_test.measured_curve_csv")
-    p.add_argument("--out", required=True, help="output folder")
-
-
-def render_mat(particles_csv: Path, bonds_csv: Path, out_png: Path, title=""):
-    """Side view (x-z) of the mat: particles as discs, intact bonds grey, broken bonds red."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import pandas as pd
-    from matplotlib.collections import LineCollection, PatchCollection
-    from matplotlib.patches import Circle
-
-    p = pd.read_csv(particles_csv)
-    b = pd.read_csv(bonds_csv)
-    broken_ids = set(b.loc[b.intact == 0, "id1"]) | set(b.loc[b.intact == 0, "id2"])
-    fig, ax = plt.subplots(figsize=(8, 3.2))
-    order = p.sort_values("y")
-    discs = [Circle((r.x * 1e3, r.z * 1e3), r.radius * 1e3) for r in order.itertuples()]
-    colours = ["#e8a07a" if i in broken_ids else "#b9b9b9" for i in order.id]
-    ax.add_collection(PatchCollection(discs, facecolor=colours, edgecolor="#555555", linewidth=0.3, alpha=0.8))
-    for flag, colour, lw in ((1, "#2b6f2b", 0.5), (0, "#d00000", 1.2)):
-        sel = b[b.intact == flag]
-        segs = [((r.x1 * 1e3, r.z1 * 1e3), (r.x2 * 1e3, r.z2 * 1e3)) for r in sel.itertuples()]
-        ax.add_collection(LineCollection(segs, colors=colour, linewidths=lw,
-                                         label=f"{'intact' if flag else 'broken'} bonds ({len(sel)})"))
-    ax.set_aspect("equal")
-    ax.autoscale_view()
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("z (mm)")
-    ax.legend(loc="upper right", fontsize=7)
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out_png, dpi=130)
-    plt.close(fig)
 
 
 def run_bending(cfg: dict, profile: str, seed: int, levels: dict, out: Path,
                 measured_curve: str | None = None, bond_factor: float | None = None) -> dict:
-    from demcal.bending_compare import compare_curves, compare_peak, read_curve
+    from demcal.bending.compare import compare_curves, compare_peak, read_curve
+    from demcal.bending.figures import render_mat
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     final = out / "result.json"
@@ -88,9 +53,7 @@ def run_bending(cfg: dict, profile: str, seed: int, levels: dict, out: Path,
         comparison["peak"] = compare_peak(sim["bending_strength_Pa"], bt["measured_strength_Pa"]).to_dict()
     curve_path = measured_curve or bt.get("measured_curve_csv")
     if curve_path:
-        cp = Path(curve_path)
-        if not cp.is_absolute() and not cp.exists():
-            cp = ROOT / cp  # relative: to the working directory, else to the repository (as the workflow)
+        cp = from_root(curve_path)  # relative: to the working directory, else to the repository
         ds, ss = read_curve(out / "bending.csv")
         dm, sm = read_curve(cp)
         comparison["curve"] = compare_curves(ds, ss, dm, sm).to_dict()
@@ -117,10 +80,10 @@ def run_bending(cfg: dict, profile: str, seed: int, levels: dict, out: Path,
 
 
 def run(args) -> int:
-    cfg = load_config(args.config)
-    levels = parse_set_options(args.set)
+    cfg = run_config(args)
+    seed, levels = selected_run(args)
     try:
-        res = run_bending(cfg, args.profile, args.seed, levels, Path(args.out),
+        res = run_bending(cfg, args.profile, seed, levels, Path(args.out),
                           measured_curve=args.measured_curve, bond_factor=args.bond_factor)
     except SimulationError as exc:
         print(f"demcal bending: simulation failed: {exc}")

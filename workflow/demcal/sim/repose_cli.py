@@ -9,11 +9,10 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from demcal.config import load_config
 from demcal.errors import UserError
-from demcal.results_io import write_json_atomic
-from demcal.sim.params import parse_set_options, repose_params, with_profile_overrides
-from demcal.sim.run_arguments import add_run_selection
+from demcal.files import write_json_atomic
+from demcal.sim.options import add_run_selection, run_config, selected_run
+from demcal.sim.repose_params import repose_params
 from demcal.sim.yade_runner import SimulationError, run_script
 
 DEFAULT_VIEWS = (0.0, 45.0, 90.0, 135.0)
@@ -22,10 +21,6 @@ SECTION_DIAMETERS = 3.0  # slab thickness of the cross-section angle, in median 
 
 def add_arguments(p):
     add_run_selection(p)
-    p.add_argument("--profile-set", action="append", default=[], metavar="KEY=VALUE",
-                   help="change one knob of the profile for this run, e.g. --profile-set dt_safety=0.15 "
-                        "(convergence studies; repeatable)")
-    p.add_argument("--out", required=True, help="output folder")
 
 
 def measure_pile(particles_csv: Path, out_png: Path) -> dict:
@@ -91,10 +86,10 @@ def run_repose(cfg: dict, profile: str, seed: int, levels: dict, out: Path) -> d
 
 
 def run(args) -> int:
-    cfg = with_profile_overrides(load_config(args.config), args.profile, args.profile_set)
-    levels = parse_set_options(args.set)
+    cfg = run_config(args)
+    seed, levels = selected_run(args)
     try:
-        res = run_repose(cfg, args.profile, args.seed, levels, Path(args.out))
+        res = run_repose(cfg, args.profile, seed, levels, Path(args.out))
     except SimulationError as exc:
         print(f"demcal repose: simulation failed: {exc}")
         return 3

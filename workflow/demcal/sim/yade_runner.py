@@ -14,9 +14,7 @@ import sys
 from pathlib import Path
 
 from demcal.errors import UserError
-
-ROOT = Path(__file__).resolve().parents[3]
-YADE_SCRIPTS = ROOT / "yade_scripts"
+from demcal.paths import YADE_SCRIPTS
 SYSTEM_PYTHON = os.environ.get("DEMCAL_YADE_PYTHON", "/usr/bin/python3")
 
 

@@ -1,8 +1,8 @@
-"""`demcal reanalyze`: analyse Plackett-Burman and/or Box-Behnken runs you already have (EDEM, lab,
-a paper) without simulating anything.
+"""The analysis of Plackett-Burman and/or Box-Behnken run tables (EDEM, lab, a paper, or this
+workflow's own runs), without simulating anything: what `demcal reanalyze` and the workflow's
+analysis rules call.
 
-The core is :func:`reanalyze`, callable from a Snakemake ``script:`` (see :func:`from_snakemake`) or
-``shell:`` rule.  It writes to ``out_dir``:
+:func:`reanalyze` writes to ``out_dir``:
 
 * ``pb_significance.csv`` (factor, effect, mean_square, F, p, significance_order), ``pb_summary.json``,
   ``pb_pareto.png``, ``pb_half_normal.png``
@@ -23,39 +23,6 @@ from demcal.stats import desirability, designs, rsm, screening, tables
 
 ANOVA_COLUMNS = ["source", "sum_sq", "df", "mean_square", "F", "p"]
 PB_COLUMNS = ["factor", "effect", "mean_square", "F", "p", "significance_order"]
-
-
-def add_arguments(parser) -> None:
-    parser.add_argument("--pb-runs", help="PB run table CSV (run, X1.., response)")
-    parser.add_argument("--pb-factors", help="PB factor table CSV (factor,parameter,pair,low,high,unit)")
-    parser.add_argument("--bbd-runs", help="Box-Behnken run table CSV (run, X.., response)")
-    parser.add_argument("--bbd-factors", help="BBD factor table CSV (factor,parameter,pair,low,center,high,unit)")
-    parser.add_argument("--drop", help="comma-separated terms to drop from the full quadratic model, "
-                        "e.g. X4,X4X6,X4X9,X4X10,X4^2,X6^2 (default: backward elimination)")
-    parser.add_argument("--target", type=float, help="target response for the optimisation (e.g. 37.36)")
-    parser.add_argument("--target-half-width", type=float,
-                        help="desirability band target +- this (default: the observed response range)")
-    parser.add_argument("--response", default=tables.DEFAULT_RESPONSE,
-                        help="response column name (default %(default)s)")
-    parser.add_argument("--alpha", type=float, default=0.1, help="p to remove a term in backward elimination")
-    parser.add_argument("--no-hierarchy", action="store_true", help="backward elimination ignores hierarchy")
-    parser.add_argument("--starts", type=int, default=64, help="optimiser starting points")
-    parser.add_argument("--seed", type=int, default=0, help="seed for the optimiser starts")
-    parser.add_argument("--no-plots", action="store_true", help="numbers only, no PNG")
-    parser.add_argument("--out", required=True, help="output directory")
-
-
-def run(args) -> int:
-    result = reanalyze(pb_runs=args.pb_runs, pb_factors=args.pb_factors, bbd_runs=args.bbd_runs,
-                       bbd_factors=args.bbd_factors, drop=args.drop, target=args.target, out_dir=args.out,
-                       response=args.response, alpha=args.alpha, hierarchy=not args.no_hierarchy,
-                       target_half_width=args.target_half_width, n_starts=args.starts, seed=args.seed,
-                       plots=not args.no_plots)
-    for p in result["files"]:
-        print(p)
-    if result.get("note"):
-        print(result["note"])
-    return 0
 
 
 def _clean(v):
@@ -198,22 +165,3 @@ def reanalyze(pb_runs=None, pb_factors=None, bbd_runs=None, bbd_factors=None, dr
             if plots_mod and not sol.empty:
                 files.append(plots_mod.solutions_plot(sol, bf, out / "optimum_solutions.png"))
     return result
-
-
-def from_snakemake(smk) -> dict:
-    """Entry point for a Snakemake ``script:`` rule: inputs pb_runs, pb_factors, bbd_runs,
-    bbd_factors (any may be absent), params drop, target, response; output[0] (or output.dir) is the
-    output directory."""
-    inp, par = smk.input, smk.params
-
-    def get(obj, key):
-        return getattr(obj, key, None)
-
-    out_dir = get(smk.output, "dir") or smk.output[0]
-    return reanalyze(pb_runs=get(inp, "pb_runs"), pb_factors=get(inp, "pb_factors"),
-                     bbd_runs=get(inp, "bbd_runs"), bbd_factors=get(inp, "bbd_factors"),
-                     drop=get(par, "drop"), target=get(par, "target"), out_dir=out_dir,
-                     response=get(par, "response") or tables.DEFAULT_RESPONSE)
-
-if __name__ == "__main__" and "snakemake" in globals():  # Snakemake script: rule
-    from_snakemake(globals()["snakemake"])  # noqa: F821

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from demcal.bending_compare import clean_curve, compare_curves, peak_error
+from demcal.bending.compare import clean_curve, compare_curves, peak_error
 
 NO_CURVE_REASON = ("no measured curve: bending_test.measured_curve_csv is null, so only the peak is "
                    "compared (the reference paper prints the measured peak, not the curve)")

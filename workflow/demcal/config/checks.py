@@ -103,7 +103,7 @@ def check_stages(cfg: dict, source="config"):
 
     factors = cfg.get("factors", {})
     sc = cfg.get("screening", {})
-    pb_factors = sc.get("factors") or sorted(factors, key=lambda f: int(f[1:]))
+    pb_factors = sc.get("factors") or list(factors)
     runs = int(sc.get("runs", 12))
     if len(pb_factors) > runs - 1:
         fail("screening.runs", f"a PB design of {runs} runs holds at most {runs - 1} factors, "
@@ -116,13 +116,12 @@ def check_stages(cfg: dict, source="config"):
         rs_factors = rs["factors"]
         if len(rs_factors) < 3 or len(rs_factors) > 7:
             fail("response_surface.factors", f"a Box-Behnken design needs 3-7 factors, got {len(rs_factors)}")
+        from demcal.stats.rsm import normalise_term  # here: config loading stays free of statsmodels
         for term in rs.get("drop", []) or []:
-            import re
-            used = re.findall(r"X[0-9]+", term)
-            bad = [f for f in used if f not in rs_factors]
-            if bad:
-                fail("response_surface.drop", f"term {term!r} uses {bad}, not in response_surface.factors "
-                                              f"{rs_factors}")
+            try:
+                normalise_term(term, list(rs_factors))
+            except UserError as exc:
+                fail("response_surface.drop", f"{exc} (response_surface.factors {rs_factors})")
     if rs.get("reduction") == "drop" and not rs.get("drop"):
         fail("response_surface.drop", "reduction 'drop' needs the list of terms to drop")
     for fid, rng in (rs.get("ranges") or {}).items():

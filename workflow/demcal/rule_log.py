@@ -1,4 +1,4 @@
-"""Send a script rule's stdout/stderr to its log file."""
+"""Send a Snakemake `script:` rule's stdout/stderr to its log file."""
 import sys
 
 

@@ -1,5 +1,5 @@
 # Convergence of the lift speed at near-real adhesion (README, "Convergence study"):
-#   snakemake -j2 convergence --configfile config/convergence_near_real.yaml
+#   snakemake -j2 convergence --configfile config/research/convergence_near_real.yaml
 # (in a separate clone: it writes results/convergence/ like the committed study).
 # The profile (a candidate for a converged one) is tiny's geometry and numerics with the
 # stiffness and adhesion rule that matched the real stiffness at Table 1's centre (k = 10,

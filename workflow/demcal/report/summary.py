@@ -1,5 +1,5 @@
 """The study summary at the top of the report: calibrated parameters, fit quality, verification
-error, and our numbers next to the paper's published ones (tests/data/paper)."""
+error, and our numbers next to the paper's published ones (config/paper)."""
 from __future__ import annotations
 
 import html
@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from demcal.workflow_tables import to_markdown
+from demcal.report.tables import to_markdown
 
 WHY_DIFFERENT = (
     "Our numbers differ from the paper's because the simulations differ, not the statistics "
@@ -116,7 +116,7 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
     opt = _load(optimum)
     ver = _load(verify)
     paper, p_pb = {}, None
-    if paper_dir:  # config paper.dir: published numbers in the tests/data/paper layout
+    if paper_dir:  # config paper.dir: published numbers in the config/paper layout
         paper_dir = Path(paper_dir)
         if (paper_dir / "study.yaml").exists():
             paper = yaml.safe_load((paper_dir / "study.yaml").read_text())

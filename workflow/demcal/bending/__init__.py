@@ -1,0 +1,1 @@
+"""The compressed-mat bending test on the venv side: curve comparison, summaries, figures."""

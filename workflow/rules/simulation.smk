@@ -1,0 +1,109 @@
+# Every YADE simulation of the workflow: one rule template (pb_run) and the rules made from it.
+# A run is `demcal repose` or `demcal bending` on the study config at a profile; what selects the
+# run (a design row, the optimum's levels file, a profile variant) is its `select` parameter.
+# Rerun triggers: the physics hash (params), the YADE sources (inputs), and for a design run its
+# own row of design.csv (params.row: a new range or centre point reruns only the rows it changes).
+# `use rule ... with:` replaces input, output, log and benchmark, and overrides params by name.
+
+
+rule pb_run:
+    input:
+        code=YADE_SOURCES,
+        design=ancient("results/pb/design.csv"),
+    output:
+        result="results/pb/runs/{run}/result.json",
+        image="results/pb/runs/{run}/pile.png",
+    params:
+        test="repose",
+        physics=PHYSICS,
+        profile=PROFILE,
+        row=lambda wc: design_row("pb", wc.run),
+        select=lambda wc, input: f"--design {input.design} --run {wc.run}",
+        out=lambda wc, output: str(Path(output.result).parent),
+    log:
+        "logs/pb/run_{run}.log",
+    benchmark:
+        "results/benchmarks/pb/run_{run}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=job_runtime_min(PROFILE),
+    shell:
+        "OMP_NUM_THREADS=1 {DEMCAL} {params.test} --config {STUDY_CONFIG} --profile {params.profile} "
+        "{params.select} --out {params.out} > {log} 2>&1"
+
+
+use rule pb_run as bbd_run with:
+    input:
+        code=YADE_SOURCES,
+        design=ancient("results/bbd/design.csv"),
+        screen=SCREEN_INPUT,
+    output:
+        result="results/bbd/runs/{run}/result.json",
+        image="results/bbd/runs/{run}/pile.png",
+    params:
+        row=lambda wc: design_row("bbd", wc.run),
+    log:
+        "logs/bbd/run_{run}.log",
+    benchmark:
+        "results/benchmarks/bbd/run_{run}.tsv"
+
+
+# verification: the chosen optimum (factors outside the BBD at baseline), one run per seed
+use rule pb_run as verify_run with:
+    input:
+        code=YADE_SOURCES,
+        levels="results/optimum/optimum.json",
+    output:
+        result="results/verify/runs/{seed}/result.json",
+        image="results/verify/runs/{seed}/pile.png",
+    params:
+        row=None,
+        select=lambda wc, input: f"--levels {input.levels} --seed {wc.seed}",
+    log:
+        "logs/verify/run_{seed}.log",
+    benchmark:
+        "results/benchmarks/verify/run_{seed}.tsv"
+
+
+# the mat test at the same optimum (verification.bending); off when verification.bending.enabled is false
+use rule pb_run as bending_run with:
+    input:
+        code=YADE_SOURCES,
+        levels="results/optimum/optimum.json",
+    output:
+        result="results/bending/runs/{seed}/result.json",
+        curve="results/bending/runs/{seed}/bending.csv",
+        image="results/bending/runs/{seed}/mat.png",
+    params:
+        test="bending",
+        physics=BENDING_PHYSICS,
+        row=None,
+        select=lambda wc, input: f"--levels {input.levels} --seed {wc.seed}",
+    log:
+        "logs/bending/run_{seed}.log",
+    benchmark:
+        "results/benchmarks/bending/run_{seed}.tsv"
+
+
+# convergence study: a variant of a base profile (one knob refined), the same seeds for every variant
+use rule pb_run as conv_run with:
+    input:
+        code=YADE_SOURCES,
+    output:
+        result="results/convergence/{cprofile}/{variant}/{seed}/result.json",
+        image="results/convergence/{cprofile}/{variant}/{seed}/pile.png",
+    params:
+        physics=lambda wc: physics_hash(config, wc.cprofile),
+        profile=lambda wc: wc.cprofile,
+        row=None,
+        select=lambda wc: f"{conv_profile_set(wc)} --seed {wc.seed}",
+    log:
+        "logs/convergence/{cprofile}/{variant}/{seed}.log",
+    benchmark:
+        "results/benchmarks/convergence/{cprofile}/{variant}/{seed}.tsv"
+    resources:
+        mem_mb=4000,
+        # the profile's limit times the variant's cost: a lab-speed rung runs ~30x a factor-30 base
+        runtime=lambda wc: max(1, round(job_runtime_min(wc.cprofile) * conv.cost_multiplier(
+            config["profiles"][wc.cprofile], CONV_VARIANTS[wc.cprofile][wc.variant]))),
