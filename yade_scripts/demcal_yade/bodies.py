@@ -1,4 +1,5 @@
 """Put generated particles into YADE and read the state back."""
+import math
 
 
 def add_particles(particles, material_ids, discretization):
@@ -32,6 +33,20 @@ def sphere_rows(material_names):
 
 
 PARTICLE_COLUMNS = ("id", "x", "y", "z", "radius", "material", "clump_id")
+
+
+def extents(ids):
+    """(x_min, y_min, z_min), (x_max, y_max, z_max) of the spheres `ids` (radii included)."""
+    from yade import O
+    lo = [math.inf] * 3
+    hi = [-math.inf] * 3
+    for i in ids:
+        b = O.bodies[i]
+        r = b.shape.radius
+        for k in range(3):
+            lo[k] = min(lo[k], b.state.pos[k] - r)
+            hi[k] = max(hi[k], b.state.pos[k] + r)
+    return lo, hi
 
 
 def dynamic_bodies():

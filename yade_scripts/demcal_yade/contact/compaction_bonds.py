@@ -124,3 +124,47 @@ class CompactionBonds(Mechanism):
             i.phys.FsMax = fs
             bonds.append((key[0], key[1], fn, fs))
         return bonds
+
+
+# --- helpers of a script that bonds a compacted packing ---------------------------------------
+def contact_normal_forces(sphere_ids):
+    """{(id1, id2): |F_n|} of the real contacts between the spheres `sphere_ids` (id1 < id2): the
+    hold forces that install() turns into bond strengths."""
+    from yade import O
+    spheres = set(sphere_ids)
+    forces = {}
+    for i in O.interactions:
+        if i.isReal and i.id1 in spheres and i.id2 in spheres:
+            forces[(min(i.id1, i.id2), max(i.id1, i.id2))] = float(i.phys.normalForce.norm())
+    return forces
+
+
+def reach_functors(reach):
+    """Sphere Bo1 and Ig2 of the bonded scene. reach > 1: pairs closer than reach x their touching
+    distance are detected, hence bonded, at the first step; `stop_reach` then detects touching only."""
+    from yade import Bo1_Sphere_Aabb, Ig2_Sphere_Sphere_ScGeom
+    if reach > 1:
+        return (Bo1_Sphere_Aabb(aabbEnlargeFactor=reach),
+                Ig2_Sphere_Sphere_ScGeom(interactionDetectionFactor=reach))
+    return Bo1_Sphere_Aabb(), Ig2_Sphere_Sphere_ScGeom()
+
+
+def stop_reach(bo1, ig2, reach):
+    """After the bonding step: new contacts (broken pieces meeting again) form on touching only."""
+    if reach > 1:
+        bo1.aabbEnlargeFactor = -1
+        ig2.interactionDetectionFactor = -1
+
+
+def intact_bonds(bond_keys):
+    """The (id1, id2) of `bond_keys` whose interaction is still real and cohesive."""
+    from yade import O
+    alive = []
+    for a, b in bond_keys:
+        try:
+            i = O.interactions[a, b]
+        except (IndexError, KeyError, RuntimeError):
+            continue
+        if i.isReal and i.phys.isCohesive:
+            alive.append((a, b))
+    return alive
