@@ -6,16 +6,17 @@ PARAMS.json holds every parameter, resolved to SI units and scaled for the fidel
 venv (`demcal.sim.params.bending_params`); nothing physical is set here. Phases:
   1. fill     particles generated without overlaps in a loose column inside the rectangular mould
               (floor, four side walls, all steel), settled by gravity for `settle_time`
-  2. compress the ram (a steel plane) descends at `ram_speed` until its force reaches `max_force`
-              (the lab pressure on the simulated mould area, see params.py)
+  2. press    the ram (a steel plane) descends at `ram_speed` until its force reaches `max_force`
+              (the lab pressure on the simulated mould area, see params.py); phase "compress"
   3. hold     the ram stands still for `hold_time` (simulated), as the lab machine holds "at preset
               displacement of the ram". The lab holds 60 s; the contact model
               has no creep or viscous relaxation, so a held packing only comes to rest: the short
               simulated hold stands for the whole lab hold (the force it loses is in compression.csv)
-  4. unload   the ram retracts at `unload_speed`; springback = ram travel from the end of the hold to
+  4. bond     the contact forces of the end of the hold set each bond's strength (contact mechanism
+              `compaction_bonds`); the scene is rebuilt at the same positions with the bonded law,
+              lifted above the support pins of the bending rig, and held for `unload_rest_time`
+  5. unload   the ram retracts at `unload_speed`; springback = ram travel from the end of the hold to
               the moment its force reaches zero
-  5. bond     the contact forces of the end of the hold set each bond's strength (contact mechanism
-              `compaction_bonds`); the scene is rebuilt at the same positions with the bonded law
   6. eject    the mould walls are gone: the mat rests on the two support pins for `eject_time`;
               dimensions and bonded connectivity before/after are recorded
   7. bend     the loading pin descends at `loading_speed` at mid-span until the load has stayed
@@ -24,13 +25,14 @@ venv (`demcal.sim.params.bending_params`); nothing physical is set here. Phases:
               sigma = 3 F L / (2 b h^2), L the span, b the mould width, h the mat thickness at
               release (floor-to-ram gap when the ram came free)
 Writes compression.csv (time_s, displacement_m, force_N, phase), bending.csv (displacement_m,
-stress_Pa, force_N, stress_raw_Pa), particles.csv, bonds.csv (intact/broken), result.json, log.txt.
-A run that diverges or leaves the domain exits 3 and writes no result.json.
+stress_Pa, force_N, stress_raw_Pa, support_force_N), particles.csv, bonds.csv (intact/broken),
+result.json, log.txt. A run that diverges or leaves the domain exits 3 and writes no result.json.
 """
 import math
 import os
 import sys
 import time
+from types import SimpleNamespace
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # before yade loads OpenMP: idle threads spin otherwise
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -40,308 +42,288 @@ from demcal_yade.scene import prepare, set_time_step  # noqa: E402
 from demcal_yade.engines import standard_engines  # noqa: E402
 from demcal_yade.loop import run_until  # noqa: E402
 from demcal_yade.packing import Species, Particle, species_counts, fill_box_to_volume  # noqa: E402
-from demcal_yade.bodies import add_particles  # noqa: E402
+from demcal_yade.bodies import add_particles, extents  # noqa: E402
 from demcal_yade.watchdog import Watchdog  # noqa: E402
+from demcal_yade.recorder import Recorder  # noqa: E402
+from demcal_yade.clusters import clusters  # noqa: E402
+from demcal_yade.bend_curve import load_dropped, stress_curve  # noqa: E402
+from demcal_yade.contact.compaction_bonds import (contact_normal_forces, intact_bonds,  # noqa: E402
+                                                  reach_functors, stop_reach)
 
 
-class Recorder:
-    """A PyRunner that appends a row (from the current `probe`) every `every` steps."""
-
-    def __init__(self, every):
-        self.every = int(every)
-        self.rows = []
-        self.probe = None
-
-    def engine(self):
-        import __main__
-        from yade import PyRunner
-        __main__._demcal_record = self.record
-        return PyRunner(command="_demcal_record()", iterPeriod=self.every, label="demcalRecorder")
-
-    def record(self):
-        if self.probe is not None:
-            self.rows.append(self.probe())
-
-
-def extents(ids):
-    """(x_min, x_max, y_min, y_max, z_min, z_max) of the spheres `ids` (radii included)."""
-    from yade import O
-    lo = [math.inf] * 3
-    hi = [-math.inf] * 3
-    for i in ids:
-        b = O.bodies[i]
-        r = b.shape.radius
-        for k in range(3):
-            lo[k] = min(lo[k], b.state.pos[k] - r)
-            hi[k] = max(hi[k], b.state.pos[k] + r)
-    return lo, hi
-
-
-def clusters(particle_ids, bonds_alive):
-    """Connected components of particles (lists of sphere ids) over intact bonds; sizes, largest first."""
-    owner = {}
-    for n, ids in enumerate(particle_ids):
-        for i in ids:
-            owner[i] = n
-    parent = list(range(len(particle_ids)))
-
-    def find(a):
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    for i1, i2 in bonds_alive:
-        a, b = find(owner[i1]), find(owner[i2])
-        if a != b:
-            parent[a] = b
-    sizes = {}
-    for n in range(len(particle_ids)):
-        r = find(n)
-        sizes[r] = sizes.get(r, 0) + 1
-    return sorted(sizes.values(), reverse=True)
-
-
-def intact_bonds(bond_keys):
-    from yade import O
-    alive = []
-    for a, b in bond_keys:
-        try:
-            i = O.interactions[a, b]
-        except (IndexError, KeyError, RuntimeError):
-            continue
-        if i.isReal and i.phys.isCohesive:
-            alive.append((a, b))
-    return alive
-
-
-def moving_mean(values, w):
-    out = []
-    s = 0.0
-    for k, v in enumerate(values):
-        s += v
-        if k >= w:
-            s -= values[k - w]
-        out.append(s / min(k + 1, w))
-    return out
-
-
-def run(params, outdir, log):
-    from yade import O, utils, geom, Quaternion, Vector3
-    t_wall = time.time()
+def read_parameters(params):
+    """Every scalar the phases use, read once (keys and defaults of the params.json interface)."""
     bp, num = params["bending"], params["numerics"]
-    g = float(params.get("gravity", 9.81))
-    ids, model = prepare(params)
-    bonds_mech = model.mechanism("compaction_bonds")
-    if bonds_mech is None:
-        raise ValueError("contact_model.mechanisms must list 'compaction_bonds' for the mat")
-    check_every = int(num.get("check_every", 50))
+    return SimpleNamespace(
+        seed=int(params["seed"]), g=float(params.get("gravity", 9.81)),
+        # mould, fill and press
+        lx=float(bp["mould_length"]), ly=float(bp["mould_width"]), fill_height=float(bp["fill_height"]),
+        settled_solid_fraction=float(bp["settled_solid_fraction"]),
+        wall_material=bp.get("wall_material", "steel"),
+        max_force=float(bp["max_force"]), ram_speed=float(bp["ram_speed"]),
+        hold_time=float(bp["hold_time"]), unload_speed=float(bp["unload_speed"]),
+        # the bonded scene and the bending rig
+        bonded_materials=params.get("bonded_materials", params["materials"]),
+        wall_materials=params.get("wall_materials", ["steel"]),
+        support_radius=float(bp["support_radius"]), pin_radius=float(bp["pin_radius"]), span=float(bp["span"]),
+        floor_clearance_factor=float(bp.get("floor_clearance_factor", 1.0)),
+        pin_gap_factor=float(bp.get("pin_gap_factor", 0.05)), pin_segments=int(bp.get("pin_segments", 24)),
+        bond_reach=float(bp.get("bond_reach", 1.0)), eject_time=float(bp["eject_time"]),
+        loading_speed=float(bp["loading_speed"]), stop_drop_fraction=float(bp["stop_drop_fraction"]),
+        max_deflection_factor=float(bp["max_deflection_factor"]),
+        post_peak_travel_factor=float(bp.get("post_peak_travel_factor", 0.1)),
+        # numerics
+        check_every=int(num.get("check_every", 50)), dt_safety=num["dt_safety"],
+        generation_solid_fraction=float(num.get("generation_solid_fraction", 0.3)),
+        clump_discretization=num.get("clump_discretization", 12), record_every=num.get("record_every", 20),
+        domain_radius_factor=float(num.get("domain_radius_factor", 3)),
+        blowup_factor=float(num.get("blowup_factor", 2.0)), settle_time=float(num["settle_time"]),
+        newton_damping=float(num["newton_damping"]), unload_rest_time=float(num["unload_rest_time"]),
+        unload_free_force_fraction=float(num.get("unload_free_force_fraction", 1e-3)),
+        smoothing_window=int(num.get("smoothing_window", 5)),
+    )
 
-    # 1. fill: particles first, so their body ids are the same in the bonded scene
-    species = [Species.from_params(m, p) for m, p in sorted(params["particles"].items())]
-    lx, ly = float(bp["mould_length"]), float(bp["mould_width"])
-    solid = lx * ly * float(bp["fill_height"]) * float(bp["settled_solid_fraction"])
+
+class Rig:
+    """The mat, the mould, the pins and what the phases hand on to each other (YADE body ids, the
+    recorder that samples every scene, the current scene's watchdog, values measured so far)."""
+
+    def __init__(self, p, log, particles, pids):
+        self.p, self.log = p, log
+        self.particles, self.pids = particles, pids
+        self.all_spheres = [i for q in pids for i in q]
+        self.rec = Recorder(p.record_every)
+        self.stage = None          # the `phase` column of compression.csv
+        self.result = {}           # result.json entries, filled in by the phases
+
+    def watchdog(self, domain_top):
+        """A new watchdog for the scene being built."""
+        p = self.p
+        self.wd = Watchdog(p.g, domain_radius=p.domain_radius_factor * math.hypot(p.lx, p.ly) / 2,
+                           domain_top=domain_top, blowup_factor=p.blowup_factor, check_every=p.check_every)
+        return self.wd
+
+    def mould(self, z_floor, z_ram, material):
+        """Floor, four side walls and the ram of the mould (planes)."""
+        from yade import O, utils
+        lx, ly = self.p.lx, self.p.ly
+        self.floor = O.bodies.append(utils.wall((0, 0, z_floor), axis=2, material=material))
+        self.sides = [O.bodies.append(utils.wall((s * lx / 2, 0, 0), axis=0, material=material))
+                      for s in (-1, 1)] + \
+                     [O.bodies.append(utils.wall((0, s * ly / 2, 0), axis=1, material=material))
+                      for s in (-1, 1)]
+        self.ram = O.bodies.append(utils.wall((0, 0, z_ram), axis=2, material=material))
+
+    def pin(self, x, z, r):
+        """A rig pin across the mould width (facet cylinder along y, open ends); its facet ids."""
+        from yade import O, geom, Quaternion
+        return list(O.bodies.append(geom.facetCylinder(
+            (x, 0, z), r, self.p.ly + 4 * self.d_mean, orientation=Quaternion((1, 0, 0), math.pi / 2),
+            segmentsNumber=self.p.pin_segments, wallMask=4, material=self.steel)))
+
+    def advance(self, name, condition, max_time, fail_msg=None):
+        """Run until condition() (or the watchdog trips, or max_time simulated); simulated seconds."""
+        from yade import O
+        t0 = O.time
+        ok = run_until(lambda: self.wd.reason is not None or condition(),
+                       max_steps=int(max_time / O.dt) + 1, check_every=self.p.check_every)
+        self.wd.raise_if_tripped()
+        if not ok and fail_msg:
+            raise SimulationFailed(f"{name}: {fail_msg} within {max_time:.3g} s simulated")
+        self.log(f"{name}: {O.time - t0:.4f} s simulated, step {O.iter}")
+        return O.time - t0
+
+    def ram_force(self):
+        from yade import O
+        return float(O.forces.f(self.ram)[2])
+
+    def ram_z(self):
+        from yade import O
+        return O.bodies[self.ram].state.pos[2]
+
+    def move(self, ids, vz):
+        from yade import O, Vector3
+        for i in ids:
+            O.bodies[i].state.vel = Vector3(0, 0, vz)
+
+
+def fill(params, p, ids, model, log):
+    """1. A loose column of particles in the mould, settled by gravity. Particles are added before
+    any wall, so that their body ids are the same in the bonded scene."""
+    from yade import O
+    species = [Species.from_params(m, q) for m, q in sorted(params["particles"].items())]
+    solid = p.lx * p.ly * p.fill_height * p.settled_solid_fraction
     mix = params["mix"]
     counts = species_counts(species, solid, mix["volume_ratio"], mix.get("basis", "solid"),
                             mix.get("packing_fraction"))
-    particles, column_top = fill_box_to_volume(int(params["seed"]), species, counts, lx / 2, ly / 2, 0.0,
-                                               float(num.get("generation_solid_fraction", 0.3)))
-    pids = add_particles(particles, ids, num.get("clump_discretization", 12))
-    n_particles = len(pids)
-    all_spheres = [i for p in pids for i in p]
-    log(f"generated {n_particles} particles {counts} in a {lx * 1e3:.0f} x {ly * 1e3:.0f} mm mould, "
+    particles, column_top = fill_box_to_volume(p.seed, species, counts, p.lx / 2, p.ly / 2, 0.0,
+                                               p.generation_solid_fraction)
+    rig = Rig(p, log, particles, add_particles(particles, ids, p.clump_discretization))
+    rig.column_top = column_top
+    log(f"generated {len(rig.pids)} particles {counts} in a {p.lx * 1e3:.0f} x {p.ly * 1e3:.0f} mm mould, "
         f"{column_top * 1e3:.1f} mm loose column")
-    steel = ids[bp.get("wall_material", "steel")]
-    floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=steel))
-    sides = [O.bodies.append(utils.wall((s * lx / 2, 0, 0), axis=0, material=steel)) for s in (-1, 1)] + \
-            [O.bodies.append(utils.wall((0, s * ly / 2, 0), axis=1, material=steel)) for s in (-1, 1)]
-    ram = O.bodies.append(utils.wall((0, 0, 1.05 * column_top), axis=2, material=steel))
-    watch = model.bodies_needing_update(O.bodies) + [floor, ram] + sides
-    half_diag = math.hypot(lx, ly) / 2
-    wd = Watchdog(g, domain_radius=float(num.get("domain_radius_factor", 3)) * half_diag,
-                  domain_top=3 * column_top, blowup_factor=float(num.get("blowup_factor", 2.0)),
-                  check_every=check_every)
-    rec = Recorder(num.get("record_every", 20))
-    O.engines = standard_engines(model, gravity=(0, 0, -g),
-                                 extra_after=model.engines(watch) + [wd.engine(), rec.engine()])
-    dt = set_time_step(num["dt_safety"])
-    radii = [O.bodies[i].shape.radius for i in all_spheres]
-    d_mean = 2 * sum(radii) / len(radii)
-    wd.calibrate(d_mean)
-    log(f"dt = {dt:.3e} s ({num['dt_safety']} x P-wave), {len(all_spheres)} spheres")
+    rig.mould(0, 1.05 * column_top, ids[p.wall_material])
+    watch = model.bodies_needing_update(O.bodies) + [rig.floor, rig.ram] + rig.sides
+    wd = rig.watchdog(3 * column_top)
+    O.engines = standard_engines(model, gravity=(0, 0, -p.g),
+                                 extra_after=model.engines(watch) + [wd.engine(), rig.rec.engine()])
+    dt = set_time_step(p.dt_safety)
+    radii = [O.bodies[i].shape.radius for i in rig.all_spheres]
+    rig.d_mean = 2 * sum(radii) / len(radii)
+    wd.calibrate(rig.d_mean)
+    log(f"dt = {dt:.3e} s ({p.dt_safety} x P-wave), {len(rig.all_spheres)} spheres")
+    rig.result.update({"n_particles": len(rig.pids), "n_spheres": len(rig.all_spheres), "counts": counts,
+                       "dt_s": dt})
+    rig.advance("settle", lambda: False, p.settle_time)   # ram out of the way
+    return rig
 
-    def phase(name, condition, max_time, fail_msg=None):
-        t0 = O.time
-        ok = run_until(lambda: wd.reason is not None or condition(),
-                       max_steps=int(max_time / O.dt) + 1, check_every=check_every)
-        wd.raise_if_tripped()
-        if not ok and fail_msg:
-            raise SimulationFailed(f"{name}: {fail_msg} within {max_time:.3g} s simulated")
-        log(f"{name}: {O.time - t0:.4f} s simulated, step {O.iter}")
-        return O.time - t0
 
-    def top_of_mat():
-        return max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in all_spheres)
+def press(rig, p):
+    """2. The ram, put just above the settled mat, descends until its force reaches max_force."""
+    from yade import O, Vector3
+    z_top = max(O.bodies[i].state.pos[2] + O.bodies[i].shape.radius for i in rig.all_spheres)
+    O.bodies[rig.ram].state.pos = Vector3(0, 0, z_top + 0.1 * rig.d_mean)
+    rig.z_ram0 = rig.ram_z()
+    rig.stage = "compress"
+    rig.rec.probe = lambda: (O.time, rig.z_ram0 - rig.ram_z(), rig.ram_force(), rig.stage)
+    rig.move([rig.ram], -p.ram_speed)
+    t_comp = rig.advance("compress", lambda: rig.ram_force() >= p.max_force, 1.2 * rig.z_ram0 / p.ram_speed,
+                         fail_msg=f"ram never reached {p.max_force:.4g} N")
+    rig.move([rig.ram], 0)
+    rig.rec.record()                           # the stopping state itself, not the last sample
+    rig.peak_force = rig.ram_force()
+    rig.result.update({"compression_time_s": t_comp, "target_compression_force_N": p.max_force})
 
-    def ram_force():
-        return float(O.forces.f(ram)[2])
 
-    # settle under gravity in the mould (ram out of the way)
-    phase("settle", lambda: False, float(num["settle_time"]))
-    z_top = top_of_mat()
-    O.bodies[ram].state.pos = Vector3(0, 0, z_top + 0.1 * d_mean)
-    z_ram0 = O.bodies[ram].state.pos[2]
-    state = {"phase": "compress"}
-    rec.probe = lambda: (O.time, z_ram0 - O.bodies[ram].state.pos[2], ram_force(), state["phase"])
+def hold(rig, p):
+    """3. The ram position is held; returns the sphere-sphere normal forces at the end (they set
+    the bond strengths)."""
+    from yade import O
+    rig.stage = "hold"
+    rig.advance("hold", lambda: False, p.hold_time)
+    hold_forces = contact_normal_forces(rig.all_spheres)
+    f_end_hold = rig.ram_force()
+    rig.z_hold_end = rig.ram_z()
+    rig.thickness_hold = rig.z_hold_end     # the floor is at z = 0
+    rig.log(f"hold: ram force {f_end_hold:.4g} N (peak {rig.peak_force:.4g} N), mat "
+            f"{rig.thickness_hold * 1e3:.2f} mm, {len(hold_forces)} contacts")
+    rig.t_compaction, rig.steps_compaction = O.time, O.iter
+    rig.result.update({"ram_force_end_of_hold_N": f_end_hold, "thickness_under_load_m": rig.thickness_hold,
+                       "steps_compaction": O.iter, "simulated_time_compaction_s": O.time})
+    return hold_forces
 
-    # 2. compress to the target force
-    f_max = float(bp["max_force"])
-    v_ram = float(bp["ram_speed"])
-    O.bodies[ram].state.vel = Vector3(0, 0, -v_ram)
-    t_comp = phase("compress", lambda: ram_force() >= f_max, 1.2 * z_ram0 / v_ram,
-                   fail_msg=f"ram never reached {f_max:.4g} N")
-    O.bodies[ram].state.vel = Vector3(0, 0, 0)
-    rec.record()                               # the stopping state itself, not the last sample
-    peak_force = ram_force()
 
-    # 3. hold (ram position held)
-    state["phase"] = "hold"
-    phase("hold", lambda: False, float(bp["hold_time"]))
-    hold_forces = {}
-    sphere_set = set(all_spheres)
-    for i in O.interactions:
-        if i.isReal and i.id1 in sphere_set and i.id2 in sphere_set:
-            hold_forces[(min(i.id1, i.id2), max(i.id1, i.id2))] = float(i.phys.normalForce.norm())
-    f_end_hold = ram_force()
-    z_hold_end = O.bodies[ram].state.pos[2]
-    thickness_hold = z_hold_end              # the floor is at z = 0
-    log(f"hold: ram force {f_end_hold:.4g} N (peak {peak_force:.4g} N), mat {thickness_hold * 1e3:.2f} mm, "
-        f"{len(hold_forces)} contacts")
-
-    # 4. bond at the end of the hold: YADE cannot change the law of live contacts, so the scene is
-    # rebuilt at the same positions (ids kept) with the bonded law, the mould and ram in place.
-    # The mould floor is lifted onto the support pins of the bending rig, which wait below it.
-    snapshot = []
-    for n, sids in enumerate(pids):
-        sph = [(tuple(O.bodies[i].state.pos), O.bodies[i].shape.radius) for i in sids]
-        snapshot.append((particles[n].material, sph, particles[n].is_clump))
-    t_compaction = O.time
-    steps_compaction = O.iter
-    comp_rows = rec.rows
-    O.reset()
-    bids = bonds_mech.create_materials(params.get("bonded_materials", params["materials"]),
-                                       params.get("wall_materials", ["steel"]))
-    bnames = {v: k for k, v in bids.items()}
-    sr, pr = float(bp["support_radius"]), float(bp["pin_radius"])
-    span = float(bp["span"])
-    z_support = sr + float(bp.get("floor_clearance_factor", 1.0)) * thickness_hold  # support pin axis
-    gap = float(bp.get("pin_gap_factor", 0.05)) * d_mean
-    shift = z_support + sr + gap                   # the mould floor, just above the supports
+def rebuild_bonded(rig, p, bonds_mech):
+    """The scene of phase 4: YADE cannot change the law of live contacts, so it is rebuilt at the
+    same positions (same body ids) with the bonded materials, the mould and ram in place, the
+    mould floor lifted onto the support pins of the bending rig, which wait below it."""
     import numpy as np
-    new_particles = [Particle(m, np.array([[p[0], p[1], p[2] + shift, r] for p, r in sph]), is_clump=c)
-                     for m, sph, c in snapshot]
-    new_pids = add_particles(new_particles, bids, num.get("clump_discretization", 12))
-    if new_pids != pids:
+    from yade import O, utils
+    snapshot = [(rig.particles[n].material,
+                 [(tuple(O.bodies[i].state.pos), O.bodies[i].shape.radius) for i in sids],
+                 rig.particles[n].is_clump) for n, sids in enumerate(rig.pids)]
+    O.reset()
+    bids = bonds_mech.create_materials(p.bonded_materials, p.wall_materials)
+    rig.material_names = {v: k for k, v in bids.items()}
+    sr = p.support_radius
+    rig.z_support = sr + p.floor_clearance_factor * rig.thickness_hold   # support pin axis
+    rig.gap = p.pin_gap_factor * rig.d_mean
+    rig.shift = rig.z_support + sr + rig.gap     # the mould floor, just above the supports
+    shifted = [Particle(m, np.array([[q[0], q[1], q[2] + rig.shift, r] for q, r in sph]), is_clump=c)
+               for m, sph, c in snapshot]
+    if add_particles(shifted, bids, p.clump_discretization) != rig.pids:
         raise RuntimeError("bonded scene: body ids differ from the compaction scene")
-    bsteel = bids[bp.get("wall_material", "steel")]
-    O.bodies.append(utils.wall((0, 0, 0), axis=2, material=bsteel))   # catches broken pieces
-    floor = O.bodies.append(utils.wall((0, 0, shift), axis=2, material=bsteel))
-    sides = [O.bodies.append(utils.wall((s_ * lx / 2, 0, 0), axis=0, material=bsteel)) for s_ in (-1, 1)] + \
-            [O.bodies.append(utils.wall((0, s_ * ly / 2, 0), axis=1, material=bsteel)) for s_ in (-1, 1)]
-    ram = O.bodies.append(utils.wall((0, 0, z_hold_end + shift), axis=2, material=bsteel))
-    pin_len = ly + 4 * d_mean
-    along_y = Quaternion((1, 0, 0), math.pi / 2)
-    segs = int(bp.get("pin_segments", 24))
+    rig.steel = bids[p.wall_material]
+    O.bodies.append(utils.wall((0, 0, 0), axis=2, material=rig.steel))   # catches broken pieces
+    rig.mould(rig.shift, rig.z_hold_end + rig.shift, rig.steel)
+    rig.supports = rig.pin(-p.span / 2, rig.z_support, sr) + rig.pin(p.span / 2, rig.z_support, sr)
 
-    def pin(x, z, r):
-        return list(O.bodies.append(geom.facetCylinder((x, 0, z), r, pin_len, orientation=along_y,
-                                                       segmentsNumber=segs, wallMask=4, material=bsteel)))
 
-    supports = pin(-span / 2, z_support, sr) + pin(span / 2, z_support, sr)
-    ip2, law = bonds_mech.functors(bond_until_iter=1)
-    from yade import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Facet_Aabb, Bo1_Wall_Aabb,
-                      InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom,
-                      Ig2_Wall_Sphere_ScGeom, NewtonIntegrator)
-    reach = float(bp.get("bond_reach", 1.0))
-    bo1s = Bo1_Sphere_Aabb(aabbEnlargeFactor=reach) if reach > 1 else Bo1_Sphere_Aabb()
-    ig2ss = Ig2_Sphere_Sphere_ScGeom(interactionDetectionFactor=reach) if reach > 1 else Ig2_Sphere_Sphere_ScGeom()
-    wd = Watchdog(g, domain_radius=float(num.get("domain_radius_factor", 3)) * half_diag,
-                  domain_top=3 * (shift + column_top), blowup_factor=float(num.get("blowup_factor", 2.0)),
-                  check_every=check_every)
-    rec = Recorder(num.get("record_every", 20))
-    rec.rows = comp_rows
-    O.engines = [
-        ForceResetter(),
-        InsertionSortCollider([bo1s, Bo1_Facet_Aabb(), Bo1_Wall_Aabb()]),
-        InteractionLoop([ig2ss, Ig2_Facet_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom()], [ip2], [law]),
-        # JCFpm has no contact damping: local (non-viscous) damping, as in bonded-particle models
-        NewtonIntegrator(gravity=(0, 0, -g), damping=float(num["newton_damping"]), label="newton"),
-        wd.engine(), rec.engine(),
-    ]
-    dt_bonded = set_time_step(num["dt_safety"])   # the bonded moduli may differ (bonded_materials)
+def bond(rig, p, bonds_mech, hold_forces):
+    """4. Bond every contact of the end of the hold (strengths from its hold force), then hold the
+    bonded mat in the closed mould."""
+    from yade import O
+    rebuild_bonded(rig, p, bonds_mech)
+    bo1s, ig2ss = reach_functors(p.bond_reach)
+    wd = rig.watchdog(3 * (rig.shift + rig.column_top))
+    # JCFpm has no contact damping: local (non-viscous) damping, as in bonded-particle models
+    O.engines = standard_engines(functors=bonds_mech.functors(bond_until_iter=1), sphere_aabb=bo1s,
+                                 sphere_geom=ig2ss, gravity=(0, 0, -p.g), damping=p.newton_damping,
+                                 extra_after=[wd.engine(), rig.rec.engine()])
+    dt_bonded = set_time_step(p.dt_safety)     # the bonded moduli may differ (bonded_materials)
     O.step()                                   # bonds form on every contact present now
-    if reach > 1:
-        bo1s.aabbEnlargeFactor = -1
-        ig2ss.interactionDetectionFactor = -1
-    bonds = bonds_mech.install(hold_forces, bnames)
-    bond_keys = [(a, b) for a, b, _, _ in bonds]
-    wd.calibrate(d_mean)
-    fn_list = sorted(b[2] for b in bonds)
-    log(f"bonded: {len(bonds)} bonds, F_n,max median {fn_list[len(fn_list) // 2]:.4g} N "
-        f"(min {fn_list[0]:.4g}, max {fn_list[-1]:.4g})")
-    cl0 = clusters(pids, bond_keys)
-    def ram_force():
-        return float(O.forces.f(ram)[2])
+    stop_reach(bo1s, ig2ss, p.bond_reach)
+    rig.bonds = bonds_mech.install(hold_forces, rig.material_names)
+    rig.bond_keys = [(a, b) for a, b, _, _ in rig.bonds]
+    wd.calibrate(rig.d_mean)
+    fn_list = sorted(b[2] for b in rig.bonds)
+    rig.log(f"bonded: {len(rig.bonds)} bonds, F_n,max median {fn_list[len(fn_list) // 2]:.4g} N "
+            f"(min {fn_list[0]:.4g}, max {fn_list[-1]:.4g})")
+    rig.result.update({"dt_bonded_s": dt_bonded, "n_bonds": len(rig.bonds),
+                       "bond_strength_median_N": fn_list[len(fn_list) // 2],
+                       "clusters_at_bonding": clusters(rig.pids, rig.bond_keys)})
+    rig.stage = "bonded-hold"
+    rig.rec.probe = lambda: (rig.t_compaction + O.time, rig.z_ram0 + rig.shift - rig.ram_z(), rig.ram_force(),
+                             rig.stage)
+    rig.advance("bonded-hold", lambda: False, p.unload_rest_time)
 
-    state["phase"] = "bonded-hold"
-    rec.probe = lambda: (t_compaction + O.time, z_ram0 + shift - O.bodies[ram].state.pos[2], ram_force(),
-                         state["phase"])
-    phase("bonded-hold", lambda: False, float(num["unload_rest_time"]))
 
-    # 5. unload: retract until the ram comes free, then a little further, then rest
-    state["phase"] = "unload"
-    v_un = float(bp["unload_speed"])
-    z_before = O.bodies[ram].state.pos[2]
-    O.bodies[ram].state.vel = Vector3(0, 0, v_un)
-    free_tol = float(num.get("unload_free_force_fraction", 1e-3)) * f_max
-    phase("unload", lambda: ram_force() <= free_tol, 2 * thickness_hold / v_un + float(bp["hold_time"]),
-          fail_msg="the ram never came free")
-    springback = O.bodies[ram].state.pos[2] - z_before
-    z_free = O.bodies[ram].state.pos[2]
-    phase("unload-clear", lambda: O.bodies[ram].state.pos[2] - z_free >= 0.5 * d_mean, d_mean / v_un)
-    O.bodies[ram].state.vel = Vector3(0, 0, 0)
-    phase("unload-rest", lambda: False, float(num["unload_rest_time"]))
-    rec.probe = None
-    compression_rows = list(comp_rows)
-    max_comp_force = max(r[2] for r in compression_rows)
-    lo_m, hi_m = extents(all_spheres)
-    dims_mould = [hi_m[k] - lo_m[k] for k in range(3)]
-    log(f"unloaded: springback {springback * 1e3:.3f} mm, mat {dims_mould[0] * 1e3:.1f} x "
-        f"{dims_mould[1] * 1e3:.1f} x {dims_mould[2] * 1e3:.2f} mm")
+def unload(rig, p):
+    """5. Retract the ram until it comes free (springback), a little further, then rest."""
+    rig.stage = "unload"
+    v_un = p.unload_speed
+    z_before = rig.ram_z()
+    rig.move([rig.ram], v_un)
+    free_tol = p.unload_free_force_fraction * p.max_force
+    rig.advance("unload", lambda: rig.ram_force() <= free_tol, 2 * rig.thickness_hold / v_un + p.hold_time,
+                fail_msg="the ram never came free")
+    springback = rig.ram_z() - z_before
+    rig.z_free = rig.ram_z()
+    rig.advance("unload-clear", lambda: rig.ram_z() - rig.z_free >= 0.5 * rig.d_mean, rig.d_mean / v_un)
+    rig.move([rig.ram], 0)
+    rig.advance("unload-rest", lambda: False, p.unload_rest_time)
+    rig.rec.probe = None
+    rig.compression_rows = list(rig.rec.rows)
+    lo_m, hi_m = extents(rig.all_spheres)
+    rig.dims_mould = [hi_m[k] - lo_m[k] for k in range(3)]
+    rig.log(f"unloaded: springback {springback * 1e3:.3f} mm, mat {rig.dims_mould[0] * 1e3:.1f} x "
+            f"{rig.dims_mould[1] * 1e3:.1f} x {rig.dims_mould[2] * 1e3:.2f} mm")
+    rig.result.update({"springback_m": springback, "mat_dimensions_in_mould_m": rig.dims_mould,
+                       "max_compression_force_N": max(r[2] for r in rig.compression_rows)})
 
-    # 6. eject: mould walls, floor and ram are removed; the mat settles onto the support pins
-    for wid in sides + [floor, ram]:
+
+def eject(rig, p):
+    """6. Mould walls, floor and ram are removed; the mat settles onto the support pins."""
+    from yade import O
+    for wid in rig.sides + [rig.floor, rig.ram]:
         O.bodies.erase(wid)
-    phase("eject", lambda: False, float(bp["eject_time"]))
-    lo_e, hi_e = extents(all_spheres)
-    dims_eject = [hi_e[k] - lo_e[k] for k in range(3)]
-    cl1 = clusters(pids, intact_bonds(bond_keys))
-    dim_change = [abs(dims_eject[k] - dims_mould[k]) / dims_mould[k] for k in range(3)]
-    log(f"ejected: {cl1[0]}/{n_particles} particles in the largest bonded cluster "
-        f"({len(cl1)} clusters), dimension change {max(dim_change) * 100:.2f} %")
-    z_pin0 = hi_e[2] + pr + gap
-    loader = pin(0.0, z_pin0, pr)
+    rig.advance("eject", lambda: False, p.eject_time)
+    lo_e, hi_e = extents(rig.all_spheres)
+    rig.dims_eject = [hi_e[k] - lo_e[k] for k in range(3)]
+    cl1 = clusters(rig.pids, intact_bonds(rig.bond_keys))
+    dim_change = [abs(rig.dims_eject[k] - rig.dims_mould[k]) / rig.dims_mould[k] for k in range(3)]
+    n = len(rig.pids)
+    rig.log(f"ejected: {cl1[0]}/{n} particles in the largest bonded cluster "
+            f"({len(cl1)} clusters), dimension change {max(dim_change) * 100:.2f} %")
+    rig.z_top_e = hi_e[2]
+    rig.z_pin0 = hi_e[2] + p.pin_radius + rig.gap
+    rig.loader = rig.pin(0.0, rig.z_pin0, p.pin_radius)
+    rig.result.update({"mat_dimensions_ejected_m": rig.dims_eject, "ejection_dimension_change": dim_change,
+                       "clusters_after_ejection": cl1[:10], "n_clusters_after_ejection": len(cl1),
+                       "largest_cluster_fraction_after_ejection": cl1[0] / n})
 
-    # 7. three-point bending
-    # nominal specimen section, as a lab takes it from the mould: width = mould width, thickness =
-    # floor-to-ram gap when the ram came free (under load + springback). The particle extents are
-    # larger by the particles' overlaps with the walls (up to ~0.7 r at 2 MPa/E): they are
-    # reported, not used.
-    b_w, h = ly, z_free - shift
-    z_top_e = hi_e[2]
-    v_pin = float(bp["loading_speed"])
+
+def bend(rig, p):
+    """7. Three-point bending: the loading pin descends at mid-span until the mat has failed (or
+    the pin travelled max_deflection_factor x thickness). Nominal section, as a lab takes it from
+    the mould: width = mould width, thickness = floor-to-ram gap when the ram came free (under load
+    + springback). The particle extents are larger by the particles' overlaps with the walls (up to
+    ~0.7 r at 2 MPa/E): they are reported, not used."""
+    from yade import O
+    b_w, h = p.ly, rig.z_free - rig.shift
+    loader, supports = rig.loader, rig.supports
     z_pin_start = O.bodies[loader[0]].state.pos[2]
-    contact_z = z_top_e + pr          # pin axis height at first contact with the mat's top
+    contact_z = rig.z_top_e + p.pin_radius    # pin axis height at first contact with the mat's top
 
     def pin_force():
         return float(sum(O.forces.f(i)[2] for i in loader))
@@ -350,96 +332,85 @@ def run(params, outdir, log):
         return float(-sum(O.forces.f(i)[2] for i in supports))
 
     def pin_disp():
-        return (contact_z - (O.bodies[loader[0]].state.pos[2] - z_pin_start + z_pin0))
+        return (contact_z - (O.bodies[loader[0]].state.pos[2] - z_pin_start + rig.z_pin0))
 
-    rec.rows = []
-    rec.probe = lambda: (pin_disp(), pin_force(), support_force())
-    for i in loader:
-        O.bodies[i].state.vel = Vector3(0, 0, -v_pin)
-    win = int(num.get("smoothing_window", 5))
-    drop = float(bp["stop_drop_fraction"])
-    max_defl = float(bp["max_deflection_factor"]) * h
-
-    post_travel = float(bp.get("post_peak_travel_factor", 0.1)) * h
+    rig.rec.rows = []
+    rig.rec.probe = lambda: (pin_disp(), pin_force(), support_force())
+    rig.move(loader, -p.loading_speed)
+    win = p.smoothing_window
+    max_defl = p.max_deflection_factor * h
+    post_travel = p.post_peak_travel_factor * h
 
     def broken():
-        """Failure: the smoothed load has stayed below stop_drop_fraction x peak over the last
-        post_peak_travel of pin travel (a contact bump or ringing recovers within that)."""
-        rows = [r for r in rec.rows if r[0] > 0]
-        if len(rows) < win + 2:
-            return False
-        d = [r[0] for r in rows]
-        f = moving_mean([r[1] for r in rows], win)
-        k = max(range(len(f)), key=f.__getitem__)
-        if f[k] <= 0 or d[-1] - d[k] < post_travel:
-            return False
-        recent = [fv for dv, fv in zip(d, f) if dv >= d[-1] - post_travel]
-        return max(recent) <= drop * f[k]
+        return load_dropped(rig.rec.rows, win, p.stop_drop_fraction, post_travel)
 
-    t_bend = phase("bend", lambda: broken() or pin_disp() >= max_defl,
-                   (max_defl + gap + pr) / v_pin * 1.2 + 0.01)
-    rows = [r for r in rec.rows if r[0] > 0]
-    touch = next((k for k, r in enumerate(rows) if r[1] > 0), None)
-    if touch is None or len(rows) - touch < 3:
-        raise SimulationFailed("bend: the loading pin never reached the mat")
-    d0 = rows[touch - 1][0] if touch > 0 else 0.0   # displacement counted from the first touch
-    rows = [(r[0] - d0, r[1], r[2]) for r in rows[max(touch - 1, 0):]]
-    to_stress = 3 * span / (2 * b_w * h * h)
-    f_s = moving_mean([r[1] for r in rows], win)
-    curve = [(r[0], fs * to_stress, fs, r[1] * to_stress, r[2]) for r, fs in zip(rows, f_s)]
-    k_peak = max(range(len(curve)), key=lambda k: curve[k][1])
+    t_bend = rig.advance("bend", lambda: broken() or pin_disp() >= max_defl,
+                         (max_defl + rig.gap + p.pin_radius) / p.loading_speed * 1.2 + 0.01)
+    rig.curve = stress_curve(rig.rec.rows, win, 3 * p.span / (2 * b_w * h * h))
+    k_peak = max(range(len(rig.curve)), key=lambda k: rig.curve[k][1])
     failed = broken()
-    alive = set(intact_bonds(bond_keys))
-    cl2 = clusters(pids, alive)
+    rig.alive = set(intact_bonds(rig.bond_keys))
+    peak = rig.curve[k_peak]
+    rig.result.update({
+        "bonds_broken_in_bending": len(rig.bonds) - len(rig.alive),
+        "largest_cluster_fraction_after_bending": clusters(rig.pids, rig.alive)[0] / len(rig.pids),
+        "bending_time_s": t_bend, "failure_detected": bool(failed),
+        "bending_strength_Pa": peak[1], "peak_force_N": peak[2], "peak_displacement_m": peak[0],
+        "final_stress_Pa": rig.curve[-1][1],
+        "bending_geometry": {"span_m": p.span, "width_m": b_w, "thickness_m": h,
+                             "extent_width_m": rig.dims_eject[1], "extent_thickness_m": rig.dims_eject[2],
+                             "support_axis_z_m": rig.z_support, "pin_contact_z_m": contact_z}})
 
-    # outputs
+
+def write_tables(rig, outdir):
+    """compression.csv, bending.csv, particles.csv (final state), bonds.csv (intact or broken)."""
+    from yade import O
     write_csv_atomic(os.path.join(outdir, "compression.csv"), ("time_s", "displacement_m", "force_N", "phase"),
-                     compression_rows)
+                     rig.compression_rows)
     write_csv_atomic(os.path.join(outdir, "bending.csv"),
-                     ("displacement_m", "stress_Pa", "force_N", "stress_raw_Pa", "support_force_N"), curve)
-    owner = {i: (n if len(sids) > 1 else -1) for n, sids in enumerate(pids) for i in sids}
+                     ("displacement_m", "stress_Pa", "force_N", "stress_raw_Pa", "support_force_N"), rig.curve)
+    owner = {i: (n if len(sids) > 1 else -1) for n, sids in enumerate(rig.pids) for i in sids}
     prow = []
-    for i in all_spheres:
+    for i in rig.all_spheres:
         b = O.bodies[i]
         x, y, z = b.state.pos
-        prow.append((i, float(x), float(y), float(z), float(b.shape.radius), bnames[b.material.id], owner[i]))
+        prow.append((i, float(x), float(y), float(z), float(b.shape.radius), rig.material_names[b.material.id],
+                     owner[i]))
     write_csv_atomic(os.path.join(outdir, "particles.csv"),
                      ("id", "x", "y", "z", "radius", "material", "clump_id"), prow)
     brow = []
-    for a, b_, fn, fs in bonds:
+    for a, b_, fn, fs in rig.bonds:
         pa, pb = O.bodies[a].state.pos, O.bodies[b_].state.pos
         brow.append((a, b_, float(pa[0]), float(pa[1]), float(pa[2]), float(pb[0]), float(pb[1]), float(pb[2]),
-                     int((a, b_) in alive), fn, fs))
+                     int((a, b_) in rig.alive), fn, fs))
     write_csv_atomic(os.path.join(outdir, "bonds.csv"),
                      ("id1", "id2", "x1", "y1", "z1", "x2", "y2", "z2", "intact", "fn_max_N", "fs_max_N"), brow)
-    geometry = {"span_m": span, "width_m": b_w, "thickness_m": h, "extent_width_m": dims_eject[1],
-                "extent_thickness_m": dims_eject[2], "support_axis_z_m": z_support,
-                "pin_contact_z_m": contact_z}
+
+
+def run(params, outdir, log):
+    from yade import O
+    t_wall = time.time()
+    p = read_parameters(params)
+    ids, model = prepare(params)
+    bonds_mech = model.mechanism("compaction_bonds")
+    if bonds_mech is None:
+        raise ValueError("contact_model.mechanisms must list 'compaction_bonds' for the mat")
+
+    rig = fill(params, p, ids, model, log)
+    press(rig, p)
+    hold_forces = hold(rig, p)
+    bond(rig, p, bonds_mech, hold_forces)
+    unload(rig, p)
+    eject(rig, p)
+    bend(rig, p)
+
+    write_tables(rig, outdir)
+    res = rig.result
     write_json_atomic(os.path.join(outdir, "result.json"), {
-        "test": "bending", "seed": int(params["seed"]),
-        "n_particles": n_particles, "n_spheres": len(all_spheres), "counts": counts,
-        "dt_s": dt, "dt_bonded_s": dt_bonded, "steps_total": steps_compaction + O.iter,
-        "steps_compaction": steps_compaction, "simulated_time_compaction_s": t_compaction,
-        "simulated_time_bonded_s": O.time,
-        "compression_time_s": t_comp, "max_compression_force_N": max_comp_force,
-        "target_compression_force_N": f_max, "ram_force_end_of_hold_N": f_end_hold,
-        "thickness_under_load_m": thickness_hold, "springback_m": springback,
-        "mat_dimensions_in_mould_m": dims_mould, "mat_dimensions_ejected_m": dims_eject,
-        "ejection_dimension_change": dim_change,
-        "n_bonds": len(bonds), "bond_strength_median_N": fn_list[len(fn_list) // 2],
-        "clusters_at_bonding": cl0, "clusters_after_ejection": cl1[:10],
-        "n_clusters_after_ejection": len(cl1),
-        "largest_cluster_fraction_after_ejection": cl1[0] / n_particles,
-        "bonds_broken_in_bending": len(bonds) - len(alive),
-        "largest_cluster_fraction_after_bending": cl2[0] / n_particles,
-        "bending_time_s": t_bend, "failure_detected": bool(failed),
-        "bending_strength_Pa": curve[k_peak][1], "peak_force_N": curve[k_peak][2],
-        "peak_displacement_m": curve[k_peak][0], "final_stress_Pa": curve[-1][1],
-        "bending_geometry": geometry,
-        "wall_time_s": time.time() - t_wall,
-    })
-    log(f"done: strength {curve[k_peak][1]:.4g} Pa at {curve[k_peak][0] * 1e3:.2f} mm "
-        f"(F {curve[k_peak][2]:.4g} N), {len(bonds) - len(alive)} bonds broken, {O.iter} steps, "
+        **res, "test": "bending", "seed": p.seed, "steps_total": rig.steps_compaction + O.iter,
+        "simulated_time_bonded_s": O.time, "wall_time_s": time.time() - t_wall})
+    log(f"done: strength {res['bending_strength_Pa']:.4g} Pa at {res['peak_displacement_m'] * 1e3:.2f} mm "
+        f"(F {res['peak_force_N']:.4g} N), {res['bonds_broken_in_bending']} bonds broken, {O.iter} steps, "
         f"{time.time() - t_wall:.1f} s wall")
 
 
