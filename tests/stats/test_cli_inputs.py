@@ -69,9 +69,10 @@ def test_unknown_factor_column(tmp_path, capsys):
 
 
 def test_unknown_factor_name_in_factor_table(tmp_path, capsys):
-    f = _write(tmp_path / "f.csv", BBD_F.read_text().replace("X9,", "Z9,"))
+    # factor ids may be any identifier now (Z9 is fine, see test_free_names.py); '9Z' is not one
+    f = _write(tmp_path / "f.csv", BBD_F.read_text().replace("X9,", "9Z,"))
     rc, err = _run(capsys, "--bbd-runs", PAPER / "table5_bbd_runs.csv", "--bbd-factors", f, "--out", tmp_path / "o")
-    assert rc == 2 and "f.csv, row 3 (line 4), column 'factor'" in err
+    assert rc == 2 and "f.csv, row 3 (line 4), column 'factor'" in err and "identifier" in err
 
 
 def test_low_not_below_high(tmp_path, capsys):

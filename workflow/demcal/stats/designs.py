@@ -1,7 +1,8 @@
 """Experimental designs in coded units: generation, validation, coding and run order.
 
-Every design is a ``pandas.DataFrame`` with one column per factor (``X1``, ``X2``, ...) holding coded
-levels; the run order is the row order.
+Every design is a ``pandas.DataFrame`` with one column per factor (``X1``, ``X2``, ... unless
+``names`` gives other factor ids, see ``demcal.stats.rsm``) holding coded levels; the run order is
+the row order.
 
 Sources and where they differ from the classic published tables
 ----------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Response-surface models: full quadratic OLS in coded units, ANOVA, fit statistics, term reduction.
+r"""Response-surface models: full quadratic OLS in coded units, ANOVA, fit statistics, term reduction.
 
 Numbers only; figures are in ``demcal.stats.plots``.  Definitions chosen because they reproduce the
 Design-Expert output printed in the reference study (Tables 6 and 7, Eqs. 2 and 3):
@@ -13,10 +13,22 @@ Design-Expert output printed in the reference study (Tables 6 and 7, Eqs. 2 and 
 * Adequate precision = (max yhat - min yhat) / sqrt(p MSE / n) over the design points, p = number
   of model parameters including the intercept (p MSE / n is the mean prediction variance).
 
-Term names: ``X4`` (linear), ``X4X6`` (interaction, factor order of the factor table), ``X4^2``.
+Term names (one function, :func:`term_name`, makes them all):
+
+* Factor ids are identifiers (``^[A-Za-z][A-Za-z0-9_]*$``): ``X4``, ``fs``, ``mu_s_RRS``.  Refused:
+  ``:``, ``*``, ``^`` (the term notation) and a name that reads as X-numbered names run together
+  (``X1X2``, which the legacy notation would read as an interaction); see :func:`factor_name_problem`.
+* Canonical names: linear ``fs``, interaction ``fs:fr``, square ``fs^2`` (factor order of the
+  factor table).
+* Legacy: when *every* factor of the model is X-numbered (``X\d+``), the names are those of the
+  paper and of Design-Expert's coded tables: ``X4``, ``X4X6`` (concatenated), ``X4^2``.
+* User terms (``--drop``, config ``response_surface.drop``; :func:`normalise_term`) may be written
+  ``a:b``, ``a*b``, ``a^2``, ``a**2``, ``a*a``, and for X-numbered factors also ``X4X6``, ``X4X4``,
+  ``x4^2``; a name matches a factor exactly first, then by a unique case-insensitive match.
 """
 from __future__ import annotations
 
+import functools
 import itertools
 import re
 from dataclasses import dataclass, field
@@ -28,41 +40,137 @@ from scipy import stats
 
 from demcal.errors import UserError
 
-_FACTOR = re.compile(r"X\d+")
+_FACTOR = re.compile(r"X\d+")                       # an X-numbered name (fullmatch: a legacy factor id)
+_LEGACY_TERM = re.compile(r"(?:X\d+)+")             # fullmatch: X4, X4X6 (legacy concatenation)
+_CONCATENATED = re.compile(r"(?:X\d+){2,}", re.IGNORECASE)
+IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+RESERVED = ("Intercept",)                           # the coefficient key of the constant
 
 
 # ----------------------------------------------------------------------------- terms
 
+def factor_name_problem(name: str) -> str | None:
+    """Why ``name`` cannot be a factor id (with the fix), or None when it can."""
+    for ch in ":*^":
+        if ch in name:
+            return (f"factor name '{name}' contains '{ch}', which the term notation uses (a:b or a*b "
+                    f"interaction, a^2 square); rename it with letters, digits and '_' only, e.g. "
+                    f"'{re.sub(r'[^A-Za-z0-9_]+', '_', name).strip('_') or 'f1'}'")
+    if _CONCATENATED.fullmatch(name):
+        parts = _FACTOR.findall(name.upper())
+        return (f"factor name '{name}' reads as the interaction {' x '.join(parts)} in the legacy "
+                f"term notation ({''.join(parts)}); rename it, e.g. '{'_'.join(parts)}'")
+    if not IDENTIFIER.fullmatch(name):
+        return (f"factor name '{name}' must be an identifier: a letter, then letters, digits or '_' "
+                "(e.g. X4, fs, mu_s_RRS)")
+    if name in RESERVED:
+        return f"factor name '{name}' is reserved (the constant of the model); rename it"
+    return None
+
+
+def check_factor_names(factors, where: str = "factors") -> None:
+    """UserError naming ``where`` if a factor id is refused by :func:`factor_name_problem`."""
+    for f in factors:
+        problem = factor_name_problem(str(f))
+        if problem:
+            raise UserError(f"{where}: {problem}")
+
+
+def legacy_names(factors) -> bool:
+    """True when every factor is X-numbered: terms are then named X4, X4X6, X4^2 (the paper's)."""
+    return all(_FACTOR.fullmatch(str(f)) for f in factors)
+
+
+def term_name(factor_tuple, factors) -> str:
+    """The canonical name of the product of ``factor_tuple`` (0, 1 or 2 factors, any order).
+
+    () -> 'Intercept'; (a,) -> 'a'; (a, a) -> 'a^2'; (a, b) -> 'a:b', or 'X4X6' when every factor
+    of the model is X-numbered.  Factors are put in the order of ``factors``.
+    """
+    factors = list(factors)
+    unknown = [f for f in factor_tuple if f not in factors]
+    if unknown:
+        raise UserError(f"term of {', '.join(map(str, factor_tuple))}: {', '.join(unknown)} "
+                        f"not among the factors ({', '.join(factors)})")
+    fs = sorted(factor_tuple, key=factors.index)
+    if not fs:
+        return "Intercept"
+    if len(fs) == 1:
+        return fs[0]
+    if len(fs) == 2:
+        if fs[0] == fs[1]:
+            return fs[0] + "^2"
+        return fs[0] + fs[1] if legacy_names(factors) else fs[0] + ":" + fs[1]
+    raise UserError(f"term {'*'.join(fs)}: only linear, two-factor and squared terms are in the model")
+
+
 def quadratic_terms(factors: list[str]) -> list[str]:
     """All terms of the full quadratic model, in Design-Expert's order (linear, 2FI, squares)."""
-    return (list(factors) + [a + b for a, b in itertools.combinations(factors, 2)]
-            + [f + "^2" for f in factors])
+    return ([term_name((f,), factors) for f in factors]
+            + [term_name(pair, factors) for pair in itertools.combinations(factors, 2)]
+            + [term_name((f, f), factors) for f in factors])
 
 
+@functools.lru_cache(maxsize=4096)
 def term_factors(term: str) -> tuple[str, ...]:
-    """'X4X6' -> ('X4', 'X6'); 'X4^2' -> ('X4', 'X4'); 'X4' -> ('X4',)."""
-    names = tuple(_FACTOR.findall(term))
-    return names * 2 if term.endswith("^2") else names
+    """Factors of a canonical term name: 'a:b' -> (a, b); 'a^2' -> (a, a); legacy 'X4X6' ->
+    ('X4', 'X6'); anything else is one factor (a linear term)."""
+    if ":" in term:
+        return tuple(term.split(":"))
+    if term.endswith("^2"):
+        return (term[:-2],) * 2
+    if _LEGACY_TERM.fullmatch(term):
+        return tuple(_FACTOR.findall(term))
+    return (term,)
+
+
+def _notation(factors: list[str]) -> str:
+    a = factors[0] if factors else "a"
+    b = factors[1] if len(factors) > 1 else "b"
+    legacy = f", {a}{b}" if legacy_names(factors) else ""
+    return f"write terms as {a}, {a}:{b} (or {a}*{b}{legacy}) or {a}^2 (or {a}**2, {a}*{a})"
+
+
+def _resolve(name: str, text: str, factors: list[str]) -> str:
+    """Factor id for ``name``: an exact match first, then the unique case-insensitive one."""
+    if name in factors:
+        return name
+    hits = [f for f in factors if f.lower() == name.lower()]
+    if len(hits) == 1:
+        return hits[0]
+    why = (f"'{name}' matches {' and '.join(hits)} when case is ignored, and none exactly" if hits
+           else f"'{name}' is not a factor")
+    raise UserError(f"term '{text}' is not a model term: {why} (factors are {', '.join(factors)}; "
+                    f"{_notation(factors)})")
 
 
 def normalise_term(text: str, factors: list[str]) -> str:
-    """Accept 'X4X6', 'X4*X6', 'X4:X6', 'x4^2', 'X4**2', 'X4X4'; return the canonical name."""
-    t = text.strip().replace(" ", "")
-    t = t.upper().replace("**", "^")
-    names = _FACTOR.findall(t)
-    rest = _FACTOR.sub("", t).replace("*", "").replace(":", "")
-    unknown = [n for n in names if n not in factors]
-    if not names or unknown or rest not in ("", "^2"):
-        raise UserError(f"term '{text}' is not a model term (factors are {', '.join(factors)}; "
-                        f"write terms as X4, X4X6 or X4^2)")
-    if rest == "^2":
-        names = names * 2
-    names = sorted(names, key=factors.index)
-    if len(names) == 1:
-        return names[0]
-    if len(names) == 2:
-        return names[0] + "^2" if names[0] == names[1] else names[0] + names[1]
-    raise UserError(f"term '{text}': only linear, two-factor and squared terms are in the model")
+    """A user's term ('fs:fr', 'fr*fs', 'fs^2', 'fs**2', 'fs*fs'; for X-numbered factors also
+    'X4X6', 'X4X4', 'x4^2') -> its canonical name (see :func:`term_name`)."""
+    factors = list(factors)
+    t = str(text).strip().replace(" ", "").replace("**", "^")
+
+    def refuse(why: str):
+        raise UserError(f"term '{text}' is not a model term: {why} (factors are {', '.join(factors)}; "
+                        f"{_notation(factors)})")
+
+    if not t:
+        refuse("it is empty")
+    if "^" in t:
+        base, _, power = t.partition("^")
+        if power != "2" or not base or any(c in base for c in ":*"):
+            refuse("the only power in the model is a single factor squared, a^2")
+        names = [base, base]
+    else:
+        names = re.split(r"[:*]", t)
+        if any(not n for n in names):
+            refuse("a factor name is missing around ':' or '*'")
+    if len(names) == 1 and names[0] not in factors and _CONCATENATED.fullmatch(names[0]) \
+            and not any(f.lower() == names[0].lower() for f in factors):
+        names = _FACTOR.findall(names[0].upper())   # legacy X4X6 / X4X4 / x4x6
+    if len(names) > 2:
+        refuse("only linear, two-factor and squared terms are in the model")
+    return term_name(tuple(_resolve(n, str(text), factors) for n in names), factors)
 
 
 def model_matrix(coded: pd.DataFrame, terms: list[str]) -> pd.DataFrame:
@@ -112,7 +220,10 @@ def _rss(X: np.ndarray, y: np.ndarray) -> float:
 def fit_rsm(runs: pd.DataFrame, factors: list[str], response: str,
             terms: list[str] | None = None) -> RSMFit:
     """OLS of ``response`` on ``terms`` (default: full quadratic) in coded units, with ANOVA."""
-    terms = quadratic_terms(factors) if terms is None else list(terms)
+    check_factor_names(factors, "model factors")
+    # canonical names whatever notation the caller used (a no-op for names made here)
+    terms = (quadratic_terms(factors) if terms is None
+             else [term_name(term_factors(t), factors) for t in terms])
     X = model_matrix(runs[factors], terms)
     y = runs[response].to_numpy(dtype=float)
     n, p = X.shape
@@ -218,7 +329,8 @@ def backward_eliminate(runs: pd.DataFrame, full: RSMFit, alpha: float = 0.1,
 def actual_equation(fit: RSMFit, factors: pd.DataFrame) -> dict[str, float]:
     """Coefficients of the same polynomial in actual units (coded x = (a - centre) / half-range).
 
-    Keys use the coded names: 'Intercept', 'X4', 'X4X6', 'X4^2' - now multiplying actual values.
+    Keys are the model's term names ('Intercept', 'X4', 'X4X6', 'X4^2'; 'fs:fr' with free names),
+    now multiplying actual values.
     """
     f = factors.set_index("factor")
     centre = ((f["low"] + f["high"]) / 2).to_dict()
@@ -238,19 +350,19 @@ def actual_equation(fit: RSMFit, factors: pd.DataFrame) -> dict[str, float]:
             poly[mono] = poly.get(mono, 0.0) + c
     out = {}
     for mono in [()] + [tuple(term_factors(t)) for t in fit.terms]:
-        key = "Intercept" if not mono else (mono[0] if len(mono) == 1 else
-                                            (mono[0] + "^2" if mono[0] == mono[1] else mono[0] + mono[1]))
-        out[key] = poly.get(mono, 0.0)
+        out[term_name(mono, fit.factors)] = poly.get(mono, 0.0)
     return out
 
 
 def equation_text(coefficients: dict[str, float], response: str, digits: int = 4) -> str:
-    """'y = 41.57 + 1.98*X6 - 2.16*X6*X9 ...' (``digits`` significant digits)."""
+    """'y = 41.57 + 1.98*X6 - 2.16*X6*X9 + 3.1*X9^2 ...' (``digits`` significant digits); products
+    are shown a*b and squares a^2 whatever the term notation ('fs:fr' -> fs*fr)."""
     parts = [f"{coefficients['Intercept']:.{digits}g}"]
     for k, v in coefficients.items():
         if k == "Intercept":
             continue
-        shown = k if k.endswith("^2") else "*".join(term_factors(k))
+        fs = term_factors(k)
+        shown = fs[0] + "^2" if len(fs) == 2 and fs[0] == fs[1] else "*".join(fs)
         parts.append(f"{'-' if v < 0 else '+'} {abs(v):.{digits}g}*{shown}")
     return f"{response} = " + " ".join(parts)
 

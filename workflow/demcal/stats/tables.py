@@ -14,8 +14,15 @@ from pathlib import Path
 import pandas as pd
 
 from demcal.errors import UserError
+from demcal.stats.rsm import factor_name_problem
 
-FACTOR_RE = re.compile(r"^X\d+$")
+# Factor ids: any identifier (X4, fs, mu_s_RRS); demcal.stats.rsm.factor_name_problem has the rest
+# of the rule (no ':', '*', '^', no X1X2-like concatenation).  X-numbered ids keep the paper's term
+# names (X4X6, X4^2), and a run-table column that looks like one but is not in the factor table is
+# reported as an unknown factor (any other extra column is just ignored).
+FACTOR_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+LEGACY_FACTOR_RE = re.compile(r"^X\d+$")
+RUN_COLUMN = "run"
 PB_FACTOR_COLUMNS = ["factor", "parameter", "pair", "low", "high", "unit"]
 BBD_FACTOR_COLUMNS = ["factor", "parameter", "pair", "low", "center", "high", "unit"]
 DEFAULT_RESPONSE = "repose_angle_deg"
@@ -73,8 +80,11 @@ def read_factors(path, kind: str = "pb") -> pd.DataFrame:
     for i, r in enumerate(body, start=1):
         rec = dict(zip(header, (cell.strip() for cell in r)))
         name = rec["factor"]
-        if not FACTOR_RE.match(name):
-            raise UserError(f"{_where(path, i, 'factor')}: factor name '{name}' must look like X1, X2, ...")
+        problem = factor_name_problem(name)
+        if problem is None and name == RUN_COLUMN:
+            problem = f"factor name '{name}' is the run-number column of a run table; rename it"
+        if problem:
+            raise UserError(f"{_where(path, i, 'factor')}: {problem}")
         if name in seen:
             raise UserError(f"{_where(path, i, 'factor')}: factor '{name}' already defined in row {seen[name]}")
         seen[name] = i
@@ -105,12 +115,15 @@ def read_runs(path, factors: pd.DataFrame, response: str = DEFAULT_RESPONSE,
     header, body = _read_text(path)
     known = list(factors["factor"])
     for c in header:
-        if FACTOR_RE.match(c) and c not in known:
+        if LEGACY_FACTOR_RE.match(c) and c not in known:
             raise UserError(f"{path}, header (line 1), column '{c}': unknown factor (not in the factor "
                             f"table, which has {', '.join(known)})")
     missing = [f for f in known if f not in header]
     if missing:
         raise UserError(f"{path}, header (line 1): missing factor column(s) {', '.join(missing)}")
+    if response in known:
+        raise UserError(f"{path}: the response column '{response}' is also a factor in the factor table; "
+                        "rename one of them")
     if response not in header:
         raise UserError(f"{path}, header (line 1): missing response column '{response}' "
                         f"(columns are {', '.join(header)}; choose another with --response)")
