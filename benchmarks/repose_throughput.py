@@ -21,7 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "workflow"))
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from demcal.config import load_config  # noqa: E402

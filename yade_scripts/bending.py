@@ -55,32 +55,32 @@ def read_parameters(params):
     """Every scalar the phases use, read once (keys and defaults of the params.json interface)."""
     bp, num = params["bending"], params["numerics"]
     return SimpleNamespace(
-        seed=int(params["seed"]), g=float(params.get("gravity", 9.81)),
+        seed=int(params["seed"]), g=float(params["gravity"]),
         # mould, fill and press
         lx=float(bp["mould_length"]), ly=float(bp["mould_width"]), fill_height=float(bp["fill_height"]),
         settled_solid_fraction=float(bp["settled_solid_fraction"]),
-        wall_material=bp.get("wall_material", "steel"),
+        wall_material=bp["wall_material"],
         max_force=float(bp["max_force"]), ram_speed=float(bp["ram_speed"]),
         hold_time=float(bp["hold_time"]), unload_speed=float(bp["unload_speed"]),
         # the bonded scene and the bending rig
-        bonded_materials=params.get("bonded_materials", params["materials"]),
-        wall_materials=params.get("wall_materials", ["steel"]),
+        bonded_materials=params["bonded_materials"],
+        wall_materials=params["wall_materials"],
         support_radius=float(bp["support_radius"]), pin_radius=float(bp["pin_radius"]), span=float(bp["span"]),
-        floor_clearance_factor=float(bp.get("floor_clearance_factor", 1.0)),
-        pin_gap_factor=float(bp.get("pin_gap_factor", 0.05)), pin_segments=int(bp.get("pin_segments", 24)),
-        bond_reach=float(bp.get("bond_reach", 1.0)), eject_time=float(bp["eject_time"]),
+        floor_clearance_factor=float(bp["floor_clearance_factor"]),
+        pin_gap_factor=float(bp["pin_gap_factor"]), pin_segments=int(bp["pin_segments"]),
+        bond_reach=float(bp["bond_reach"]), eject_time=float(bp["eject_time"]),
         loading_speed=float(bp["loading_speed"]), stop_drop_fraction=float(bp["stop_drop_fraction"]),
         max_deflection_factor=float(bp["max_deflection_factor"]),
-        post_peak_travel_factor=float(bp.get("post_peak_travel_factor", 0.1)),
+        post_peak_travel_factor=float(bp["post_peak_travel_factor"]),
         # numerics
-        check_every=int(num.get("check_every", 50)), dt_safety=num["dt_safety"],
-        generation_solid_fraction=float(num.get("generation_solid_fraction", 0.3)),
-        clump_discretization=num.get("clump_discretization", 12), record_every=num.get("record_every", 20),
-        domain_radius_factor=float(num.get("domain_radius_factor", 3)),
-        blowup_factor=float(num.get("blowup_factor", 2.0)), settle_time=float(num["settle_time"]),
+        check_every=int(num["check_every"]), dt_safety=num["dt_safety"],
+        generation_solid_fraction=float(num["generation_solid_fraction"]),
+        clump_discretization=num["clump_discretization"], record_every=num["record_every"],
+        domain_radius_factor=float(num["domain_radius_factor"]),
+        blowup_factor=float(num["blowup_factor"]), settle_time=float(num["settle_time"]),
         newton_damping=float(num["newton_damping"]), unload_rest_time=float(num["unload_rest_time"]),
-        unload_free_force_fraction=float(num.get("unload_free_force_fraction", 1e-3)),
-        smoothing_window=int(num.get("smoothing_window", 5)),
+        unload_free_force_fraction=float(num["unload_free_force_fraction"]),
+        smoothing_window=int(num["smoothing_window"]),
     )
 
 
@@ -154,7 +154,7 @@ def fill(params, p, ids, model, log):
     species = [Species.from_params(m, q) for m, q in sorted(params["particles"].items())]
     solid = p.lx * p.ly * p.fill_height * p.settled_solid_fraction
     mix = params["mix"]
-    counts = species_counts(species, solid, mix["volume_ratio"], mix.get("basis", "solid"),
+    counts = species_counts(species, solid, mix["volume_ratio"], mix["basis"],
                             mix.get("packing_fraction"))
     particles, column_top = fill_box_to_volume(p.seed, species, counts, p.lx / 2, p.ly / 2, 0.0,
                                                p.generation_solid_fraction)

@@ -45,7 +45,7 @@ def probe_restitution(params, outdir, log):
     from yade import O
     p = params["probe"]
     ids, model = prepare(params)
-    walls = params.get("wall_materials", ["steel"])
+    walls = params["wall_materials"]
     r, v = float(p["radius"]), float(p["speed"])
     s1, others, a, b = _bodies_for_pair(p["pair"], ids, walls, r, gap=0.05 * r)
     wall = O.bodies[others[0]].shape.__class__.__name__ == "Facet"
@@ -74,7 +74,7 @@ def probe_pull_off(params, outdir, log):
     import __main__
     p = params["probe"]
     ids, model = prepare(params)
-    walls = params.get("wall_materials", ["steel"])
+    walls = params["wall_materials"]
     r = float(p["radius"])
     s1, others, a, b = _bodies_for_pair(p["pair"], ids, walls, r, gap=0.0)
     for bid in [s1] + others:
@@ -127,7 +127,7 @@ def probe_rolling(params, outdir, log):
     ids, model = prepare(params)
     r, v0, g = float(p["radius"]), float(p["speed"]), 9.81
     a, b = p["pair"].split("-")
-    walls = params.get("wall_materials", ["steel"])
+    walls = params["wall_materials"]
     if a in walls:
         a, b = b, a
     plate_mat = b if b != a or b in walls else b
@@ -156,7 +156,7 @@ def probe_rolling(params, outdir, log):
 def probe_pair_snapshot(params, outdir, log):
     from yade import O
     ids, model = prepare(params)
-    walls = params.get("wall_materials", ["steel"])
+    walls = params["wall_materials"]
     r = float(params["probe"]["radius"])
     watch = []
     placed = {}

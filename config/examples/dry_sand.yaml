@@ -43,11 +43,15 @@ repose_test:
   settled_solid_fraction: 0.58
 
 profile: tiny
+# at rest: at most rest_moving_fraction of the grains faster than rest_speed_fraction x sqrt(g d)
+# (config/README.md, profiles); the values the example always ran with, now stated
 profiles:
   tiny:     {particle_scale: 1.0, geometry_scale: 0.75, stiffness_reduction: 10, lift_speed_factor: 100,
-             dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0, rest_kinetic_ratio: 1.0e-3}
+             dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0,
+             rest_speed_fraction: 0.05, rest_moving_fraction: 0.01}
   standard: {particle_scale: 1.0, geometry_scale: 1.5, stiffness_reduction: 10, lift_speed_factor: 10,
-             dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0, rest_kinetic_ratio: 1.0e-3}
+             dt_safety: 0.3, settle_max_time: 2.0, rest_max_time: 3.0,
+             rest_speed_fraction: 0.05, rest_moving_fraction: 0.01}
 
 screening:
   runs: 8

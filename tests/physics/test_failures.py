@@ -15,7 +15,7 @@ from demcal.sim.repose_params import repose_params
 from yade_helpers import requires_yade
 
 pytestmark = [pytest.mark.yade, requires_yade]
-ROOT = Path(__file__).resolve().parents[2]
+from demcal.paths import ROOT  # noqa: E402
 
 
 def _demcal(*args, cfg_path=None):

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[2]
+from demcal.paths import ROOT  # noqa: E402
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 
@@ -75,7 +75,15 @@ CASES = {
     "bending_negative_measured_peak": (_set("bending_test.measured_strength_Pa", -51009.0),
                                        "['bending_test']['measured_strength_Pa']"),
     "bending_empty_seed_list": (_set("verification.bending.seeds", []), "['verification']['bending']['seeds']"),
-    "bending_without_mat_profile": (_set("bending_profiles", {"paper": {}}), "verification.bending.enabled"),
+    "bending_without_mat_profile": (_set("bending_profiles", {"paper": BASE["bending_profiles"]["paper"]}),
+                                    "verification.bending.enabled"),
+    # every profile key is declared: a dead or misspelt knob stops the study instead of running on defaults
+    "profile_unknown_knob": (_set("profiles.standard.rest_kinetic_ratio", 1.0e-3), "rest_kinetic_ratio"),
+    "mat_profile_unknown_knob": (_set("bending_profiles.standard.hold_tme", 0.2), "hold_tme"),
+    "bending_test_unknown_key": (_set("bending_test.spam", 0.08), "spam"),
+    "bonds_unknown_key": (_set("bending_test.bonds.bond_factr", 1.0), "bond_factr"),
+    "drop_term_of_no_factor": (_set("response_surface.drop", ["X4", "X4:X7"]), "response_surface.drop"),
+    "factor_id_reads_as_interaction": (_set("factors.X1X2", dict(BASE["factors"]["X1"])), "X1X2"),
     "runtime_of_unknown_profile": (_set("job_runtime_min", {"tiny": 10, "huge": 60}), "job_runtime_min.huge"),
     "runtime_zero_minutes": (_set("job_runtime_min", {"tiny": 0}), "job_runtime_min"),
 }
@@ -143,7 +151,7 @@ def dry_run_convergence(tmp_path, cfgfile):
 def test_near_real_convergence_overlay_dry_run(tmp_path):
     """The committed overlay behind README's near-real lift ladder builds its DAG: 4 lift levels
     (factors 30, 10, 3, 1 = the lab speed) x 3 seeds, and nothing of the study."""
-    res, stats = dry_run_convergence(tmp_path, "config/convergence_near_real.yaml")
+    res, stats = dry_run_convergence(tmp_path, "config/research/convergence_near_real.yaml")
     assert re.search(r"conv_run\s+12\b", stats), stats
     assert "pb_run" not in stats, stats
     # the lab-speed rung (30x slower lift) gets 30x the candidate's time limit, the base its own
@@ -156,6 +164,6 @@ def test_near_real_convergence_overlay_dry_run(tmp_path):
 def test_two_seed_lab_speed_overlay_dry_run(tmp_path):
     """README's 2-seed lab-speed table comes from this chained overlay: the same 4 lift levels on
     seeds 101 and 103 only."""
-    res, stats = dry_run_convergence(tmp_path, "config/convergence_near_real_2seeds.yaml")
+    res, stats = dry_run_convergence(tmp_path, "config/research/convergence_near_real_2seeds.yaml")
     assert re.search(r"conv_run\s+8\b", stats), stats
     assert "/104/" not in res.stdout

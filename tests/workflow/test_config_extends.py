@@ -1,7 +1,8 @@
 """A config with `extends:` means the same to `demcal repose/bending --config` as to Snakemake."""
 import yaml
 
-from demcal.config import ROOT, load_config
+from demcal.config import load_config
+from demcal.paths import ROOT
 
 
 def test_cli_loader_resolves_extends_like_the_workflow(tmp_path):

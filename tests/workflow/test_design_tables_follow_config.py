@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-ROOT = Path(__file__).resolve().parents[2]
+from demcal.paths import ROOT  # noqa: E402
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import psutil
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from demcal.paths import ROOT  # noqa: E402
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 CONFIG = ROOT / "config" / "tiny.yaml"
 RUNS = ["01", "02", "03", "04"]

@@ -1,7 +1,7 @@
 """The report warns when design runs stood as columns (the response saturates near 90 deg)."""
 import pandas as pd
 
-from demcal import report_summary as rs
+from demcal.report import summary as rs
 
 
 def _runs(tmp_path, angles):

@@ -18,7 +18,7 @@ import pytest
 
 from demcal.stats import designs, tables
 
-ROOT = Path(__file__).resolve().parents[2]
+from demcal.paths import ROOT  # noqa: E402
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 CONFIG = ROOT / "config" / "tiny.yaml"
 

@@ -8,7 +8,7 @@ def prepare(params):
     """Reset YADE, create materials and the contact model. Returns (material_ids, ContactModel)."""
     from yade import O
     O.reset()
-    walls = params.get("wall_materials", ["steel"])
+    walls = params["wall_materials"]
     particle_mats = [m for m in params["materials"] if m not in walls]
     _load_all()
     fields = set()

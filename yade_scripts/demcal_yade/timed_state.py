@@ -32,9 +32,9 @@ def write_timed_state(path, params, material_names, geometry, steps):
             "vel": [float(c) for c in s.vel], "ang_vel": [float(c) for c in s.angVel],
         })
     write_json_atomic(path, {
-        "steps": int(steps), "dt_s": float(O.dt), "gravity_m_s2": float(params.get("gravity", 9.81)),
+        "steps": int(steps), "dt_s": float(O.dt), "gravity_m_s2": float(params["gravity"]),
         "time_s": float(O.time), "verlet_distance_m": verlet_distance(),
-        "materials": params["materials"], "wall_materials": params.get("wall_materials", ["steel"]),
+        "materials": params["materials"], "wall_materials": params["wall_materials"],
         "pairs": params["pairs"], "contact_model": params["contact_model"],
         "geometry": geometry, "spheres": spheres,
     })

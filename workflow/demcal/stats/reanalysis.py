@@ -61,7 +61,7 @@ def _parse_drop(drop) -> list[str] | None:
     items = drop.split(",") if isinstance(drop, str) else list(drop)
     items = [t.strip() for t in items if t.strip()]
     if not items:
-        raise UserError("--drop is empty: give terms like X4,X4X6,X4^2")
+        raise UserError("--drop is empty: give terms like X4,X4X6,X4^2 or fs,fs:fr,fs^2")
     return items
 
 

@@ -6,12 +6,13 @@ from demcal.stats.reanalysis import reanalyze
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--pb-runs", help="PB run table CSV (run, X1.., response)")
+    parser.add_argument("--pb-runs", help="PB run table CSV (run, one column per factor, response)")
     parser.add_argument("--pb-factors", help="PB factor table CSV (factor,parameter,pair,low,high,unit)")
-    parser.add_argument("--bbd-runs", help="Box-Behnken run table CSV (run, X.., response)")
+    parser.add_argument("--bbd-runs", help="Box-Behnken run table CSV (run, one column per factor, response)")
     parser.add_argument("--bbd-factors", help="BBD factor table CSV (factor,parameter,pair,low,center,high,unit)")
-    parser.add_argument("--drop", help="comma-separated terms to drop from the full quadratic model, "
-                        "e.g. X4,X4X6,X4X9,X4X10,X4^2,X6^2 (default: backward elimination)")
+    parser.add_argument("--drop", help="comma-separated terms to drop from the full quadratic model, e.g. "
+                        "X4,X4X6,X4X9,X4X10,X4^2,X6^2 or, with named factors, fs,fs:fr,fs^2 "
+                        "(a*b and a**2 also accepted; default: backward elimination)")
     parser.add_argument("--target", type=float, help="target response for the optimisation (e.g. 37.36)")
     parser.add_argument("--target-half-width", type=float,
                         help="desirability band target +- this (default: the observed response range)")

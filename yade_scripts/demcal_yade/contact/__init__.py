@@ -79,7 +79,7 @@ class ContactModel:
         self.material_names = {v: k for k, v in material_ids.items()}
         cm = params["contact_model"]
         self.default_pair = cm.get("default_pair") or next(iter(sorted(self.pairs)))
-        self.update_period = int(cm.get("pair_update_period", 20))
+        self.update_period = int(cm["pair_update_period"])
         self.mechanisms = []
         for entry in cm["mechanisms"]:
             name, settings = (entry, {}) if isinstance(entry, str) else (entry["name"], entry)
