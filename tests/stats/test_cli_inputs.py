@@ -37,16 +37,14 @@ def _bbd_runs_with(tmp_path, old, new):
     return _write(tmp_path / "runs.csv", text)
 
 
-def test_non_numeric_cell(tmp_path, capsys):
-    runs = _bbd_runs_with(tmp_path, "3,-1,1,0,0,43.23", "3,-1,abc,0,0,43.23")
+@pytest.mark.parametrize("old, new, where, what", [
+    ("3,-1,1,0,0,43.23", "3,-1,abc,0,0,43.23", "runs.csv, row 3 (line 4), column 'X6'", "'abc'"),  # not a number
+    ("5,0,0,-1,-1,30.73", "5,0,0,-1,-2,30.73", "runs.csv, row 5 (line 6), column 'X10'", "outside"),  # level -2
+])
+def test_bad_cell_named_by_row_and_column(tmp_path, capsys, old, new, where, what):
+    runs = _bbd_runs_with(tmp_path, old, new)
     rc, err = _run(capsys, "--bbd-runs", runs, "--bbd-factors", BBD_F, "--out", tmp_path / "o")
-    assert rc == 2 and "runs.csv, row 3 (line 4), column 'X6'" in err and "'abc'" in err
-
-
-def test_level_outside_coded_range(tmp_path, capsys):
-    runs = _bbd_runs_with(tmp_path, "5,0,0,-1,-1,30.73", "5,0,0,-1,-2,30.73")
-    rc, err = _run(capsys, "--bbd-runs", runs, "--bbd-factors", BBD_F, "--out", tmp_path / "o")
-    assert rc == 2 and "runs.csv, row 5 (line 6), column 'X10'" in err and "outside" in err
+    assert rc == 2 and where in err and what in err
 
 
 def test_missing_response_column(tmp_path, capsys):

@@ -1,5 +1,6 @@
-"""End to end: config/tiny.yaml through the whole DAG on real YADE, then the report, then a
-rerun that must do nothing.
+"""End to end: config/tiny.yaml, with its factors under free names (tests/workflow/named_factors.py:
+X9 -> gamma_RRS, ...), through the whole DAG on real YADE, then the report, then a rerun that must
+do nothing. The names are the only difference: seeds, levels and physics are config/tiny.yaml's.
 
 Slow (real simulations: 24 repose runs of 40-150 s and 2 bending runs of ~35 s, on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
 (resuming whatever is missing there) instead of a fresh temporary folder.
@@ -16,23 +17,26 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from demcal.paths import ROOT
 from demcal.stats import designs, tables
 
-from demcal.paths import ROOT  # noqa: E402
+from .named_factors import NAMES, write_named_config
+
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
-CONFIG = ROOT / "config" / "tiny.yaml"
 
 pytestmark = [pytest.mark.yade, pytest.mark.slow]
 
 
 def smk(workdir, *args, timeout=3600):
     return subprocess.run([str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
-                           "--configfile", str(CONFIG), *args], capture_output=True, text=True, timeout=timeout)
+                           "--configfile", str(workdir / "study_named.yaml"), *args],
+                          capture_output=True, text=True, timeout=timeout)
 
 
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     wd = Path(os.environ.get("DEMCAL_E2E_WORKDIR") or tmp_path_factory.mktemp("tiny"))
+    write_named_config(wd / "study_named.yaml")
     res = smk(wd, "-j2", "--keep-going", "--rerun-incomplete")
     assert res.returncode == 0, res.stdout[-5000:] + res.stderr[-5000:]
     rep = smk(wd, "--report", str(wd / "results" / "report.html"), timeout=600)
@@ -49,7 +53,7 @@ EXPECTED = [
     "bbd/table6_anova_full.csv", "bbd/table6_anova_full.md", "bbd/table7_anova_reduced.csv",
     "bbd/table7_anova_reduced.md", "bbd/bbd_reduced_predicted_vs_actual.png", "bbd/piles.png",
     "optimum/optimum.json", "optimum/optimum_solutions.csv", "optimum/solutions.csv", "optimum/solutions.md",
-    "optimum/set_args.txt", "verify/summary.json", "verify/verification.png", "verify/runs.csv",
+    "verify/summary.json", "verify/verification.png", "verify/runs.csv",
     "verify/piles.png", "bending/summary.json", "bending/runs.csv", "bending/curves.png", "bending/mats.png",
     "summary.html", "summary.md", "comparison_with_paper.csv", "report.html",
 ]
@@ -78,6 +82,24 @@ def test_run_tables_parse_and_match_results(workdir):
     for t in ("pb/table3_pb_significance.csv", "bbd/table6_anova_full.csv", "bbd/table7_anova_reduced.csv"):
         df = pd.read_csv(r / t)
         assert len(df) > 0 and "p" in df
+
+
+def test_free_factor_names_carry_through(workdir):
+    """Design, run tables, model terms, optimum and each run's levels use the free names."""
+    r = workdir / "results"
+    pb = ["e_RHB_RRS", "mur_RHB_RRS", "e_RRS", "mus_RRS_steel"]
+    bbd = ["mur_RRS", "gamma_RRS", "gamma_RHB_RRS"]
+    assert list(pd.read_csv(r / "pb" / "factors.csv")["factor"]) == pb
+    assert list(pd.read_csv(r / "bbd" / "factors.csv")["factor"]) == bbd
+    assert {f"{n}_actual" for n in bbd} <= set(pd.read_csv(r / "bbd" / "design.csv").columns)
+    full = json.loads((r / "bbd" / "bbd_models.json").read_text())["full"]
+    assert full["terms"] == bbd + ["mur_RRS:gamma_RRS", "mur_RRS:gamma_RHB_RRS", "gamma_RRS:gamma_RHB_RRS",
+                                   "mur_RRS^2", "gamma_RRS^2", "gamma_RHB_RRS^2"]
+    assert "mur_RRS*gamma_RRS" in full["equation_coded"]
+    assert sorted(json.loads((r / "optimum" / "optimum.json").read_text())["calibrated"]) == sorted(bbd)
+    res = json.loads((r / "bbd" / "runs" / "01" / "result.json").read_text())
+    assert sorted(res["factor_levels"]) == sorted(bbd)
+    assert not set(res["factor_levels"]) & set(NAMES)  # no X-numbered id left anywhere
 
 
 def test_verify_summary_agrees_with_runs(workdir):

@@ -40,8 +40,10 @@ MEASURE = config["study"]["measure"]
 RESPONSE = config["study"]["response"]
 PHYSICS = physics_hash(config, PROFILE)
 DEMCAL = f"{sys.executable} -m demcal.cli"
-# what a simulation runs inside YADE: an edit reruns the simulations
-YADE_SOURCES = sorted(str(p) for p in YADE_SCRIPTS.rglob("*.py"))
+# what a simulation runs inside YADE, per test: an edit of it reruns that test's simulations
+# (and only those: a change of bending.py leaves every finished repose run standing)
+_YADE_LIBRARY = sorted(str(p) for p in (YADE_SCRIPTS / "demcal_yade").rglob("*.py"))
+YADE_CODE = {test: [str(YADE_SCRIPTS / f"{test}.py")] + _YADE_LIBRARY for test in ("repose", "bending")}
 
 # The effective config (defaults filled, `extends` resolved) that every simulation reads.
 # Content-addressed (its hash is in the name), so another snakemake call in this folder with

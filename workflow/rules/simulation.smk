@@ -1,14 +1,14 @@
 # Every YADE simulation of the workflow: one rule template (pb_run) and the rules made from it.
 # A run is `demcal repose` or `demcal bending` on the study config at a profile; what selects the
 # run (a design row, the optimum's levels file, a profile variant) is its `select` parameter.
-# Rerun triggers: the physics hash (params), the YADE sources (inputs), and for a design run its
+# Rerun triggers: the physics hash (params), the test's YADE sources (inputs), and for a design run its
 # own row of design.csv (params.row: a new range or centre point reruns only the rows it changes).
 # `use rule ... with:` replaces input, output, log and benchmark, and overrides params by name.
 
 
 rule pb_run:
     input:
-        code=YADE_SOURCES,
+        code=YADE_CODE["repose"],
         design=ancient("results/pb/design.csv"),
     output:
         result="results/pb/runs/{run}/result.json",
@@ -35,7 +35,7 @@ rule pb_run:
 
 use rule pb_run as bbd_run with:
     input:
-        code=YADE_SOURCES,
+        code=YADE_CODE["repose"],
         design=ancient("results/bbd/design.csv"),
         screen=SCREEN_INPUT,
     output:
@@ -52,7 +52,7 @@ use rule pb_run as bbd_run with:
 # verification: the chosen optimum (factors outside the BBD at baseline), one run per seed
 use rule pb_run as verify_run with:
     input:
-        code=YADE_SOURCES,
+        code=YADE_CODE["repose"],
         levels="results/optimum/optimum.json",
     output:
         result="results/verify/runs/{seed}/result.json",
@@ -69,7 +69,7 @@ use rule pb_run as verify_run with:
 # the mat test at the same optimum (verification.bending); off when verification.bending.enabled is false
 use rule pb_run as bending_run with:
     input:
-        code=YADE_SOURCES,
+        code=YADE_CODE["bending"],
         levels="results/optimum/optimum.json",
     output:
         result="results/bending/runs/{seed}/result.json",
@@ -89,7 +89,7 @@ use rule pb_run as bending_run with:
 # convergence study: a variant of a base profile (one knob refined), the same seeds for every variant
 use rule pb_run as conv_run with:
     input:
-        code=YADE_SOURCES,
+        code=YADE_CODE["repose"],
     output:
         result="results/convergence/{cprofile}/{variant}/{seed}/result.json",
         image="results/convergence/{cprofile}/{variant}/{seed}/pile.png",

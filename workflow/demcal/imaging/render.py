@@ -18,6 +18,7 @@ import pandas as pd
 
 from demcal.errors import UserError
 from demcal.imaging.pile_image import ImageAngleResult, measure_image_angle
+from demcal.measure import angle_summary
 
 BACKGROUND = 255
 PILE = 0
@@ -105,10 +106,7 @@ class FrontViewsResult:
 
     def to_dict(self) -> dict:
         return {
-            "angle_deg": self.angle_deg,
-            "angle_left_deg": self.angle_left_deg,
-            "angle_right_deg": self.angle_right_deg,
-            "spread_deg": self.spread_deg,
+            **angle_summary(self),
             "azimuths_deg": list(self.azimuths_deg),
             "skipped": list(self.skipped),
             "views": [{"azimuth_deg": a, **v.to_dict()} for a, v in zip(self.azimuths_deg, self.views)],

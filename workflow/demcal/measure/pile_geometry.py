@@ -32,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from demcal.errors import UserError
+from demcal.measure import angle_summary
 from demcal.measure.flank_fit import (
     DEFAULT_CREST_FRACTION,
     DEFAULT_TOE_FRACTION,
@@ -87,10 +88,7 @@ class GeometricAngleResult:
     def to_dict(self) -> dict:
         """JSON-ready summary (no profile arrays)."""
         return {
-            "angle_deg": self.angle_deg,
-            "angle_left_deg": self.angle_left_deg,
-            "angle_right_deg": self.angle_right_deg,
-            "spread_deg": self.spread_deg,
+            **angle_summary(self),
             "pile_height_m": self.pile_height_m,
             "depth_m": self.depth_m,
             "step_m": self.step_m,

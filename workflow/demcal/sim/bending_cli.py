@@ -16,8 +16,8 @@ from pathlib import Path
 from demcal.files import write_json_atomic
 from demcal.paths import from_root
 from demcal.sim.bending_params import bending_params
-from demcal.sim.options import add_run_selection, run_config, selected_run
-from demcal.sim.yade_runner import SimulationError, run_script
+from demcal.sim.options import add_run_selection, simulate_selected
+from demcal.sim.yade_runner import run_script
 
 
 def add_arguments(p):
@@ -80,13 +80,9 @@ def run_bending(cfg: dict, profile: str, seed: int, levels: dict, out: Path,
 
 
 def run(args) -> int:
-    cfg = run_config(args)
-    seed, levels = selected_run(args)
-    try:
-        res = run_bending(cfg, args.profile, seed, levels, Path(args.out),
-                          measured_curve=args.measured_curve, bond_factor=args.bond_factor)
-    except SimulationError as exc:
-        print(f"demcal bending: simulation failed: {exc}")
+    res = simulate_selected(args, "bending", run_bending, measured_curve=args.measured_curve,
+                            bond_factor=args.bond_factor)
+    if res is None:
         return 3
     peak = res["comparison"].get("peak", {})
     extra = f", {peak['peak_error'] * 100:+.1f} % vs measured" if peak else ""

@@ -75,6 +75,20 @@ def selected_run(args) -> tuple[int, dict]:
     return int(seed), {**levels, **parse_set_options(args.set)}
 
 
+def simulate_selected(args, command: str, simulate, **options):
+    """Run `simulate(cfg, profile, seed, levels, out, **options)` for the run the options select;
+    None, after a message naming the log, when the simulation failed."""
+    from demcal.sim.yade_runner import SimulationError
+
+    cfg = run_config(args)
+    seed, levels = selected_run(args)
+    try:
+        return simulate(cfg, args.profile, seed, levels, Path(args.out), **options)
+    except SimulationError as exc:
+        print(f"demcal {command}: simulation failed: {exc}")
+        return None
+
+
 def run_config(args) -> dict:
     """The validated study config with this run's `--profile-set` overrides applied."""
     return with_profile_overrides(load_config(args.config), args.profile, args.profile_set)

@@ -11,9 +11,9 @@ from pathlib import Path
 
 from demcal.errors import UserError
 from demcal.files import write_json_atomic
-from demcal.sim.options import add_run_selection, run_config, selected_run
+from demcal.sim.options import add_run_selection, simulate_selected
 from demcal.sim.repose_params import repose_params
-from demcal.sim.yade_runner import SimulationError, run_script
+from demcal.sim.yade_runner import run_script
 
 DEFAULT_VIEWS = (0.0, 45.0, 90.0, 135.0)
 SECTION_DIAMETERS = 3.0  # slab thickness of the cross-section angle, in median particle diameters
@@ -86,12 +86,8 @@ def run_repose(cfg: dict, profile: str, seed: int, levels: dict, out: Path) -> d
 
 
 def run(args) -> int:
-    cfg = run_config(args)
-    seed, levels = selected_run(args)
-    try:
-        res = run_repose(cfg, args.profile, seed, levels, Path(args.out))
-    except SimulationError as exc:
-        print(f"demcal repose: simulation failed: {exc}")
+    res = simulate_selected(args, "repose", run_repose)
+    if res is None:
         return 3
     print(f"angle {res['angle_deg']:.2f} deg (image {res['angle_image_deg']:.2f}; left "
           f"{res['angle_left_deg']:.2f}, right {res['angle_right_deg']:.2f}), "
