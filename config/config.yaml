@@ -74,7 +74,7 @@ profile: standard
 # geometry_scale multiplies the cylinder and fill; stiffness_reduction divides particle Young's
 # moduli (the time step grows with its square root); lift_speed_factor multiplies the lift speed.
 # adhesion_under_stiffness_reduction: keep_pull_off (absent = this: surface energy unchanged) or
-# keep_separation_work (x k^-0.4). Measured (README, "Stiffness reduction and adhesion"): at tiny,
+# keep_separation_work (x k^-0.4). Measured (docs/measurements/2026-12-13-stiffness-adhesion.md): at tiny,
 # Table 1 centre, keep_pull_off at k = 100 is 17.6 deg steeper than the real stiffness;
 # keep_separation_work at k = 10 matches it within 0.11 deg on 4 of 5 seeds.
 # progress_log_every_s (default 60): wall seconds between progress lines of a long phase in the run's log.
@@ -90,8 +90,8 @@ profiles:
 
 # Wall-clock limit of one simulation job (minutes) per profile: resources.runtime of the repose and
 # bending rules, which profiles/slurm passes as the job's time limit (a profile not listed: 60).
-# Measured on an idle core (README, "What the default study costs"): repose tiny 0.5 min, quick
-# 1.6, standard 7 (bending at standard 13); paper is estimated at ~16 h ("No profile is converged").
+# Measured on an idle core (docs/performance.md): repose tiny 0.5 min, quick
+# 1.6, standard 7 (bending at standard 13); paper is estimated at ~16 h (docs/profiles-and-convergence.md).
 job_runtime_min: {tiny: 10, quick: 30, standard: 60, paper: 1440}
 
 # Convergence study (`snakemake -j2 convergence`, not part of the default target): each knob of a
@@ -172,7 +172,7 @@ bending_profiles:
              hold_time: 1.0, settle_time: 0.5, unload_rest_time: 0.2, eject_time: 0.2,
              dt_safety: 0.3, newton_damping: 0.3, record_every: 50, check_every: 50, smoothing_window: 9}
 
-# ---------------------------------------------------------------- the study's stages (issue 4)
+# ---------------------------------------------------------------- the study's stages
 # Plackett-Burman screen on Table 1 ranges; every other factor stays at its contact.pairs baseline.
 screening:
   runs: 12                        # PB-12, as the paper (10 factors + 1 dummy column)
@@ -190,7 +190,7 @@ response_surface:
   # choose ours by what our model does. At Table 4's surface energies (X9 0.5-1.5, X10 1-3 J/m2) our
   # 2-3 mm RRS spheres stand as columns: the default study at `quick` on 2026-12-13 measured 23 of
   # the 29 runs at 88-90 deg (every run with X9 >= 1.0), the quadratic could not reach 37.36 deg
-  # and the optimum stage stopped. The Bond number decides it (README, "Fidelity profiles"), so the
+  # and the optimum stage stopped. The Bond number decides it (docs/measurements/2026-12-13-standing-columns.md), so the
   # box keeps Table 1's ranges for X9 and X10, which bracket the target in our model. Table 4 as
   # printed: X9 {low: 0.5, high: 1.5}, X10 {low: 1.0, high: 3.0}.
   ranges:

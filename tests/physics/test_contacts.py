@@ -60,7 +60,7 @@ def test_each_factor_reaches_exactly_its_pair(tmp_path):
 
 def test_yade_pull_off_curve_follows_the_stated_model(tmp_path):
     """What YADE computes is Hertz minus the constant JKR pull-off (the model whose error against
-    JKR is stated in README), not something else."""
+    JKR is stated in docs/physics.md), not something else."""
     import sys
     from pathlib import Path
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "yade_scripts"))

@@ -25,7 +25,7 @@ def test_jkr_zero_load_overlap_is_where_the_force_vanishes():
 
 @pytest.mark.parametrize("gamma,r_eff,e_eff", [(0.1, 1e-3, 1e5), (2.0, 3e-3, 1e8)])
 def test_approximation_error_is_the_documented_one(gamma, r_eff, e_eff):
-    """README states: pull-off exact, zero-load overlap +19 %, separation work -40 % (the JKR
+    """docs/physics.md states: pull-off exact, zero-load overlap +19 %, separation work -40 % (the JKR
     neck is missing). The errors do not depend on gamma, R* or E* (JKR is self-similar)."""
     err = jkr.approximation_errors(gamma, r_eff, e_eff)
     assert err["pull_off_model_N"] == pytest.approx(err["pull_off_jkr_N"], rel=1e-4)

@@ -149,7 +149,7 @@ def dry_run_convergence(tmp_path, cfgfile):
 
 
 def test_near_real_convergence_overlay_dry_run(tmp_path):
-    """The committed overlay behind README's near-real lift ladder builds its DAG: 4 lift levels
+    """The committed overlay behind the near-real lift ladder (docs/measurements) builds its DAG: 4 lift levels
     (factors 30, 10, 3, 1 = the lab speed) x 3 seeds, and nothing of the study."""
     res, stats = dry_run_convergence(tmp_path, "config/research/convergence_near_real.yaml")
     assert re.search(r"conv_run\s+12\b", stats), stats
@@ -162,7 +162,7 @@ def test_near_real_convergence_overlay_dry_run(tmp_path):
 
 
 def test_two_seed_lab_speed_overlay_dry_run(tmp_path):
-    """README's 2-seed lab-speed table comes from this chained overlay: the same 4 lift levels on
+    """The 2-seed lab-speed table (docs/measurements) comes from this chained overlay: the same 4 lift levels on
     seeds 101 and 103 only."""
     res, stats = dry_run_convergence(tmp_path, "config/research/convergence_near_real_2seeds.yaml")
     assert re.search(r"conv_run\s+8\b", stats), stats

@@ -1,7 +1,7 @@
 """JKR theory (Johnson, Kendall & Roberts 1971) in closed form, no YADE needed.
 
 Used two ways: the pull-off force that our YADE adhesion model applies, and the reference curve
-against which that model's error is measured (tests/physics and the README state the figures).
+against which that model's error is measured (tests/physics and docs/physics.md state the figures).
 Notation: R* effective radius, E* effective modulus (1/E* = (1-v1^2)/E1 + (1-v2^2)/E2),
 gamma the surface energy of the calibration (J/m^2). EDEM's manual defines the pull-off force as
 1.5 pi gamma R*; the classic JKR pull-off is 1.5 pi w R* with w the work of adhesion. We take the

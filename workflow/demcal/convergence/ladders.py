@@ -59,7 +59,7 @@ def variants(profile_settings: dict, refine_by: dict) -> dict[str, dict]:
 
 
 # How the cost of one run grows as a knob is refined: cost ~ (base value / refined value)**exponent.
-# Upper bounds of what the tiny ladders measured (README, "Convergence study"): lift factor 30 ->
+# Upper bounds of what the tiny ladders measured (docs/profiles-and-convergence.md): lift factor 30 ->
 # 10 -> 3 cost 2.8x and 3.2x (the lift's simulated time ~ 1/speed), half the dt_safety 1.8x,
 # stiffness 100 -> 1 12x wall (dt ~ k**-0.5), particle_scale 0.8 2.2x (count ~ s**-3, dt ~ s).
 # geometry_scale is not measured: count ~ g**3 and the lift distance ~ g.

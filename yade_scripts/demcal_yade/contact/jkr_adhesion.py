@@ -4,7 +4,7 @@ YADE 2023.02 has no JKR law. Its Mindlin law (`includeAdhesion=True`) subtracts 
 `adhesionForce` from the Hertz force while the spheres overlap. We set that force per interaction
 to the JKR pull-off force 1.5*pi*gamma*R* of the pair (yade_scripts/demcal_yade/jkr.py), so the
 force needed to pull a contact apart is JKR's exactly. What this approximation leaves out, measured
-by tests/physics/test_contacts.py against the closed-form JKR curve and stated in README: the
+by tests/physics/test_contacts.py against the closed-form JKR curve and stated in docs/physics.md: the
 JKR neck (attraction at negative overlap until the critical separation) and the overlap
 dependence of the attraction.
 
