@@ -3,11 +3,11 @@
     python3 bending.py PARAMS.json OUTDIR
 
 PARAMS.json holds every parameter, resolved to SI units and scaled for the fidelity profile by the
-venv (`demcal.sim.params.bending_params`); nothing physical is set here. Phases:
+venv (`demcal.sim.bending_params`); nothing is defaulted here. Phases:
   1. fill     particles generated without overlaps in a loose column inside the rectangular mould
               (floor, four side walls, all steel), settled by gravity for `settle_time`
   2. press    the ram (a steel plane) descends at `ram_speed` until its force reaches `max_force`
-              (the lab pressure on the simulated mould area, see params.py); phase "compress"
+              (the lab pressure on the simulated mould area, see bending_params.py); phase "compress"
   3. hold     the ram stands still for `hold_time` (simulated), as the lab machine holds "at preset
               displacement of the ram". The lab holds 60 s; the contact model
               has no creep or viscous relaxation, so a held packing only comes to rest: the short
