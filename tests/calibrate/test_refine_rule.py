@@ -1,0 +1,123 @@
+"""The refinement rule on a synthetic noisy response with a known truth: a smooth function of three
+coded factors plus the seed-to-seed noise measured at tiny/quick (sd ~4.5 deg: a packing effect
+shared by every setting of one seed, the common random number, and a run's own scatter)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from demcal.calibrate.refine import (CALIBRATED, NOT_CALIBRATED, REASON_BUDGET, REASON_NOISE, REASON_OUTSIDE,
+                                     RefinementRule, Round, run_refinement)
+
+TARGET = 37.36
+
+
+def truth(x):
+    x1, x2, x3 = x
+    return 30.0 + 12.0 * x1 + 6.0 * x2 - 2.0 * x1 * x2 + 3.0 * x3 ** 2 - 2.0 * x1 ** 2
+
+
+def gradient(x):
+    x1, x2, x3 = x
+    return np.array([12.0 - 2.0 * x2 - 4.0 * x1, 6.0 - 2.0 * x1, 6.0 * x3])
+
+
+class Simulator:
+    """Angles of seeds 1..n at a setting: truth + packing effect of the seed + own scatter; a
+    setting asked again gets its earlier angles back (the finished runs) plus new seeds."""
+
+    def __init__(self, rng, sd_packing=4.0, sd_run=2.0, n_seeds=200, fn=truth):
+        self.rng, self.fn, self.sd_run = rng, fn, sd_run
+        self.packing = rng.normal(0.0, sd_packing, n_seeds)
+        self.done: dict[tuple, list[float]] = {}
+        self.calls = 0
+
+    def __call__(self, x, n):
+        key = tuple(np.round(x, 12))
+        have = self.done.setdefault(key, [])
+        for i in range(len(have), n):
+            have.append(self.fn(x) + self.packing[i] + self.rng.normal(0.0, self.sd_run))
+            self.calls += 1
+        return have[:n]
+
+
+def biased_model_rule(rng, tolerance=2.0, max_runs=250, target=TARGET):
+    """What a quadratic fitted to one-seed runs hands over: an optimum whose true angle is ~10 deg
+    short, a gradient direction up to ~35 deg off and a slope off by a factor 0.5-2."""
+    x0 = np.array([-0.3, 0.0, 0.2]) + rng.uniform(-0.15, 0.15, 3)
+    g = gradient(x0)
+    direction = g + rng.normal(0.0, 0.35 * np.linalg.norm(g) / np.sqrt(3), 3)
+    unit = direction / np.linalg.norm(direction)
+    slope = float(gradient(x0) @ unit) * rng.uniform(0.5, 2.0)
+    return RefinementRule(start=x0, direction=direction, model_slope=slope, target=target,
+                          tolerance=tolerance, max_runs=max_runs)
+
+
+def test_reaches_the_target_in_95_percent_of_200_draws_within_budget():
+    hits, runs = 0, []
+    for draw in range(200):
+        rng = np.random.default_rng(1000 + draw)
+        rule, sim = biased_model_rule(rng), None
+        sim = Simulator(rng)
+        decision, rounds = run_refinement(rule, sim)
+        assert sim.calls == rule.runs_used(rounds) <= rule.max_runs
+        true_angle = truth(rule.setting(decision.position))
+        hits += decision.action == CALIBRATED and abs(true_angle - TARGET) <= rule.tolerance
+        runs.append(sim.calls)
+    assert hits >= 190, f"{hits} of 200 draws calibrated within tolerance"
+    assert np.median(runs) <= 100, np.median(runs)
+
+
+def test_a_calibrated_answer_is_inside_the_tolerance_band():
+    rng = np.random.default_rng(7)
+    rule, sim = biased_model_rule(rng), Simulator(rng)
+    decision, rounds = run_refinement(rule, sim)
+    assert decision.action == CALIBRATED
+    last = rounds[-1]
+    assert abs(last.mean - TARGET) + last.half_width <= rule.tolerance
+    assert len(rounds) >= 2 and rounds[0].position == 0.0  # it had to move off the model's optimum
+    assert np.all(np.abs(rule.setting(decision.position)) <= 1.0)
+
+
+def test_target_outside_the_box_is_said_so():
+    rng = np.random.default_rng(3)
+    rule, sim = biased_model_rule(rng, target=70.0, max_runs=200), Simulator(rng)  # truth tops out near 47
+    decision, rounds = run_refinement(rule, sim)
+    assert decision.action == NOT_CALIBRATED and decision.reason.startswith(REASON_OUTSIDE), decision
+    assert abs(decision.position - rule.s_max) < 1e-9  # it went to the box edge first
+
+
+def test_noise_too_large_for_the_tolerance_is_said_so():
+    rng = np.random.default_rng(5)
+    rule = biased_model_rule(rng, tolerance=1.0, max_runs=200)
+    decision, _ = run_refinement(rule, Simulator(rng, sd_packing=12.0, sd_run=6.0))
+    assert decision.action == NOT_CALIBRATED and decision.reason.startswith(REASON_NOISE), decision
+
+
+def test_budget_spent_is_said_so():
+    rng = np.random.default_rng(11)
+    rule = biased_model_rule(rng, max_runs=10)
+    sim = Simulator(rng)
+    decision, rounds = run_refinement(rule, sim)
+    assert decision.action == NOT_CALIBRATED and decision.reason.startswith(REASON_BUDGET), decision
+    assert sim.calls <= 10
+
+
+def test_never_leaves_the_box_and_keeps_a_bracket():
+    rng = np.random.default_rng(2)
+    rule = biased_model_rule(rng)
+    below = Round(0.0, [30.0, 31.0, 29.5, 30.5])
+    above = Round(1.0, [45.0, 46.0, 44.5, 45.5])
+    dec = rule.decide([below, above])
+    assert 0.0 <= dec.position <= 1.0  # between the two measured sides of the target
+    far = Round(rule.s_max, [20.0, 21.0, 19.5, 20.5])
+    assert rule.s_min - 1e-9 <= rule.decide([far]).position <= rule.s_max + 1e-9
+
+
+@pytest.mark.parametrize("n_first", [4, 8])
+def test_same_rounds_same_decision(n_first):
+    rng = np.random.default_rng(9)
+    rule = biased_model_rule(rng)
+    rule.first_seeds = n_first
+    rounds = [Round(0.0, [27.0, 29.0, 28.0, 30.0, 26.5, 28.5, 27.5, 29.5][:n_first])]
+    assert rule.decide(rounds) == rule.decide(list(rounds))

@@ -1,0 +1,1 @@
+"""Calibration after the response surface: the verification-driven refinement rule (`refine`)."""
