@@ -360,6 +360,14 @@ properties:
         description: model terms to drop (a, a:b, a^2; X-numbered factors also X4X6), checked against the factors
       alpha_out: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.1}
       seed_base: {$ref: "#/$defs/seed", default: 2000}
+      replicates:
+        description: >-
+          runs per design point. 1 is the paper's layout (run i, seed seed_base + i); with more,
+          replicate r of every point runs with seed seed_base + r and is the r-th block of the
+          ANOVA (pure error from the replicates)
+        type: integer
+        minimum: 1
+        default: 1
 
   optimisation:
     type: object

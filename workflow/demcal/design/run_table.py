@@ -13,6 +13,7 @@ from demcal.design.levels import actual_levels, check_levels
 from demcal.errors import UserError
 from demcal.files import load_result
 from demcal.stats import designs
+from demcal.stats.rsm import BLOCK
 
 ACTUAL = "{}_actual"   # design.csv column of a factor's run level
 DETAIL_KEYS = ("angle_deg", "angle_image_deg", "angle_left_deg", "angle_right_deg", "n_particles",
@@ -33,13 +34,29 @@ def bbd_design(cfg, names) -> pd.DataFrame:
     names = list(names)
     if not 3 <= len(names) <= 7:
         raise UserError(f"response_surface: a Box-Behnken design needs 3-7 factors, got {names}")
-    d = designs.box_behnken(len(names), center=int(cfg["response_surface"]["center_points"]), names=names)
-    return _with_ids(d, cfg["response_surface"]["seed_base"])
+    rs = cfg["response_surface"]
+    d = designs.box_behnken(len(names), center=int(rs["center_points"]), names=names)
+    return _with_ids(d, rs["seed_base"], int(rs["replicates"]))
 
 
-def _with_ids(d: pd.DataFrame, seed_base: int) -> pd.DataFrame:
+def _with_ids(d: pd.DataFrame, seed_base: int, replicates: int = 1) -> pd.DataFrame:
+    """Run ids and seeds. One replicate is the paper's layout: run i has seed seed_base + i. With
+    several, replicate r of every design point runs with seed seed_base + r (common random
+    numbers: within a replicate, points differ by their setting, not their packing; a repeated
+    centre point takes seed_base + r + R, + 2R, ...), and r is the run's block in the ANOVA."""
     d = d.reset_index(drop=True).astype(int)
-    d.insert(0, "seed", [int(seed_base) + i for i in range(1, len(d) + 1)])
+    if replicates == 1:
+        seeds = [int(seed_base) + i for i in range(1, len(d) + 1)]
+    else:
+        # a point repeated inside the design (the centre) needs its own seed in each replicate,
+        # or its repeats would be the same run: occurrence k of it gets seed_base + r + R (k - 1)
+        occurrence = d.groupby(list(d.columns)).cumcount().to_numpy()
+        n_points = len(d)
+        d = pd.concat([d] * replicates, ignore_index=True)
+        blocks = [r for r in range(1, replicates + 1) for _ in range(n_points)]
+        d.insert(0, BLOCK, blocks)
+        seeds = [int(seed_base) + r + replicates * int(k) for r, k in zip(blocks, list(occurrence) * replicates)]
+    d.insert(0, "seed", seeds)
     d.insert(0, "run", [run_id(i) for i in range(1, len(d) + 1)])
     return d
 
@@ -101,7 +118,9 @@ def collect_runs(design: pd.DataFrame, factors: pd.DataFrame, results: dict, mea
         if int(res["seed"]) != expected["seed"]:
             raise UserError(f"run {rid}: result.json has seed {res['seed']}, the design says {expected['seed']}")
         check_levels(expected["levels"], res.get("factor_levels", {}), f"run {rid}")
-        runs.append({"run": int(rid), **{n: int(row[n]) for n in names}, response: round(float(res[measure]), 4)})
+        block = {BLOCK: str(row[BLOCK])} if BLOCK in design else {}
+        runs.append({"run": int(rid), **block, **{n: int(row[n]) for n in names},
+                     response: round(float(res[measure]), 4)})
         detail.append({"run": int(rid), "seed": expected["seed"],
                        **{ACTUAL.format(n): expected["levels"][n] for n in names},
                        **{k: res.get(k) for k in DETAIL_KEYS}})

@@ -52,7 +52,17 @@ def _model_json(fit: rsm.RSMFit, factors: pd.DataFrame, how: str, removed: list[
                                     "lack_of_fit_p", "std_dev", "mean", "model_F", "model_p")},
         "n_runs": int(s["n_runs"]),
         "n_parameters": int(s["n_parameters"]),
+        # a replicated design: its seed blocks (sum-to-zero effects) and pure error from the replicates
+        **({"n_blocks": int(s["n_blocks"]), "block_effects": s["block_effects"],
+            "pure_error_df": _row(fit.anova, "pure_error", "df"),
+            "pure_error_sum_sq": _row(fit.anova, "pure_error", "sum_sq"),
+            "block_sum_sq": _row(fit.anova, "block", "sum_sq")} if "n_blocks" in s else {}),
     })
+
+
+def _row(anova, source, column):
+    sel = anova.loc[anova["source"] == source, column]
+    return float(sel.iloc[0]) if len(sel) else None
 
 
 def _parse_drop(drop) -> list[str] | None:

@@ -44,7 +44,8 @@ _FACTOR = re.compile(r"X\d+")                       # an X-numbered name (fullma
 _LEGACY_TERM = re.compile(r"(?:X\d+)+")             # fullmatch: X4, X4X6 (legacy concatenation)
 _CONCATENATED = re.compile(r"(?:X\d+){2,}", re.IGNORECASE)
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
-RESERVED = ("Intercept",)                           # the coefficient key of the constant
+RESERVED = ("Intercept", "block")                   # the constant's coefficient key; the block column
+BLOCK = "block"                                     # run-table column of a run's block (its seed replicate)
 
 
 # ----------------------------------------------------------------------------- terms
@@ -64,7 +65,7 @@ def factor_name_problem(name: str) -> str | None:
         return (f"factor name '{name}' must be an identifier: a letter, then letters, digits or '_' "
                 "(e.g. X4, fs, mu_s_RRS)")
     if name in RESERVED:
-        return f"factor name '{name}' is reserved (the constant of the model); rename it"
+        return f"factor name '{name}' is reserved (the model's constant, or the block column); rename it"
     return None
 
 
@@ -226,6 +227,9 @@ def fit_rsm(runs: pd.DataFrame, factors: list[str], response: str,
              else [term_name(term_factors(t), factors) for t in terms])
     X = model_matrix(runs[factors], terms)
     y = runs[response].to_numpy(dtype=float)
+    blocks = block_matrix(runs)
+    if blocks is not None:
+        return _fit_blocked(runs, factors, response, terms, X, y, blocks)
     n, p = X.shape
     if np.linalg.matrix_rank(X.to_numpy()) < p:
         raise UserError(f"the design cannot estimate all terms of the model ({', '.join(terms)}): "
@@ -251,18 +255,7 @@ def fit_rsm(runs: pd.DataFrame, factors: list[str], response: str,
     groups = pd.Series(y).groupby(keys.to_numpy())
     ss_pe = float(groups.apply(lambda g: ((g - g.mean()) ** 2).sum()).sum())
     df_pe = int((groups.size() - 1).sum())
-    df_lof = df_res - df_pe
-    tail = [{"source": "residual", "sum_sq": rss, "df": df_res, "mean_square": mse}]
-    lof_p = float("nan")
-    if df_pe > 0 and df_lof > 0:
-        ms_lof, ms_pe = (rss - ss_pe) / df_lof, ss_pe / df_pe
-        f_lof = ms_lof / ms_pe if ms_pe > 0 else float("inf")
-        lof_p = float(stats.f.sf(f_lof, df_lof, df_pe))
-        tail += [{"source": "lack_of_fit", "sum_sq": rss - ss_pe, "df": df_lof, "mean_square": ms_lof,
-                  "F": f_lof, "p": lof_p},
-                 {"source": "pure_error", "sum_sq": ss_pe, "df": df_pe, "mean_square": ms_pe}]
-    tail.append({"source": "total", "sum_sq": sst, "df": n - 1})
-    anova = pd.concat([anova, pd.DataFrame(tail)], ignore_index=True)
+    anova, lof_p = _error_rows(anova, rss, df_res, ss_pe, df_pe, sst, n - 1)
 
     h = res.get_influence().hat_matrix_diag
     press = float(((res.resid / (1 - h)) ** 2).sum())
@@ -285,6 +278,98 @@ def fit_rsm(runs: pd.DataFrame, factors: list[str], response: str,
     return RSMFit(factors=list(factors), terms=terms, response=response,
                   coefficients=pd.Series(res.params, index=X.columns), anova=anova, stats=summary,
                   fitted=fitted, residuals=np.asarray(res.resid), results=res)
+
+
+def _error_rows(anova, rss, df_res, ss_pe, df_pe, ss_total, df_total):
+    """Residual, lack of fit against pure error (when both have df), and total rows."""
+    mse = rss / df_res
+    df_lof = df_res - df_pe
+    tail = [{"source": "residual", "sum_sq": rss, "df": df_res, "mean_square": mse}]
+    lof_p = float("nan")
+    if df_pe > 0 and df_lof > 0:
+        ms_lof, ms_pe = (rss - ss_pe) / df_lof, ss_pe / df_pe
+        f_lof = ms_lof / ms_pe if ms_pe > 0 else float("inf")
+        lof_p = float(stats.f.sf(f_lof, df_lof, df_pe))
+        tail += [{"source": "lack_of_fit", "sum_sq": rss - ss_pe, "df": df_lof, "mean_square": ms_lof,
+                  "F": f_lof, "p": lof_p},
+                 {"source": "pure_error", "sum_sq": ss_pe, "df": df_pe, "mean_square": ms_pe}]
+    tail.append({"source": "total", "sum_sq": ss_total, "df": df_total})
+    return pd.concat([anova, pd.DataFrame(tail)], ignore_index=True), lof_p
+
+
+# ----------------------------------------------------------------------------- blocks
+
+def block_matrix(runs: pd.DataFrame) -> pd.DataFrame | None:
+    """Sum-to-zero columns of the run table's `block` column (None: no column, or one block).
+
+    A block is a seed replicate: every design point of replicate r ran with the same packing seed,
+    so a block effect is a packing effect shared by the whole replicate. Sum-to-zero coding keeps
+    the intercept the mean over blocks, so the model predicts at the average packing."""
+    if BLOCK not in runs or runs[BLOCK].nunique() < 2:
+        return None
+    levels = sorted(runs[BLOCK].astype(str).unique(), key=lambda v: (len(v), v))
+    b = runs[BLOCK].astype(str).to_numpy()
+    cols = {f"{BLOCK}[{lv}]": np.where(b == lv, 1.0, np.where(b == levels[0], -1.0, 0.0)) for lv in levels[1:]}
+    return pd.DataFrame(cols, index=runs.index)
+
+
+def _fit_blocked(runs, factors, response, terms, X, y, blocks) -> "RSMFit":
+    """The quadratic with blocks fitted first (Design-Expert's blocked ANOVA): a block row (sum of
+    squares of the blocks, sequential, not tested), the model and its terms (partial, block-
+    adjusted), residual, lack of fit and pure error (replicates of a point, block-adjusted)."""
+    Xb = pd.concat([X[["Intercept"]], blocks, X[terms]], axis=1)
+    n, p_all = Xb.shape
+    nb, p = blocks.shape[1], len(terms)
+    if np.linalg.matrix_rank(Xb.to_numpy()) < p_all:
+        raise UserError(f"the blocked design cannot estimate all terms ({', '.join(terms)}): rank deficient")
+    if n <= p_all:
+        raise UserError(f"{n} runs cannot fit {p_all} parameters (with {nb + 1} blocks) with any residual left")
+    res = sm.OLS(y, Xb).fit()
+    rss, df_res = float(res.ssr), int(n - p_all)
+    mse = rss / df_res
+    sst = float(((y - y.mean()) ** 2).sum())
+    ss_block = sst - _rss(Xb.iloc[:, : 1 + nb].to_numpy(), y)
+    Xa = Xb.to_numpy()
+    rows = [("block", ss_block, nb), ("model", sst - ss_block - rss, p)]
+    for j, t in enumerate(terms, start=1 + nb):
+        rows.append((t, _rss(np.delete(Xa, j, axis=1), y) - rss, 1))
+    anova = pd.DataFrame(rows, columns=["source", "sum_sq", "df"])
+    anova["mean_square"] = anova["sum_sq"] / anova["df"]
+    anova["F"] = anova["mean_square"] / mse
+    anova["p"] = stats.f.sf(anova["F"], anova["df"], df_res)
+    anova.loc[0, ["F", "p"]] = np.nan  # blocks are a restriction on randomisation: not tested
+    # pure error: a point's replicates about their own mean, after the blocks (saturated model)
+    keys = runs[factors].round(9).astype(str).agg("|".join, axis=1).to_numpy()
+    points = pd.get_dummies(keys, dtype=float).to_numpy()
+    saturated = np.column_stack([points, blocks.to_numpy()])
+    ss_pe = _rss(saturated, y)
+    df_pe = int(n - np.linalg.matrix_rank(saturated))
+    anova, lof_p = _error_rows(anova, rss, df_res, ss_pe, df_pe, sst, n - 1)
+    coef = pd.Series(res.params, index=Xb.columns)
+    model_fitted = X[["Intercept"] + terms].to_numpy() @ coef[["Intercept"] + terms].to_numpy()
+    h = res.get_influence().hat_matrix_diag
+    press = float(((res.resid / (1 - h)) ** 2).sum())
+    ss_adj = sst - ss_block  # R2 of the model on the block-adjusted total, as Design-Expert
+    summary = {
+        "R2": 1 - rss / ss_adj,
+        "R2_adj": 1 - mse / (ss_adj / (n - 1 - nb)),
+        "R2_pred": 1 - press / ss_adj,
+        "PRESS": press,
+        "std_dev": float(np.sqrt(mse)),
+        "mean": float(y.mean()),
+        "CV_percent": float(100 * np.sqrt(mse) / y.mean()),
+        "adequate_precision": float((model_fitted.max() - model_fitted.min()) / np.sqrt((p + 1) * mse / n)),
+        "lack_of_fit_p": lof_p,
+        "model_F": float(anova.loc[1, "F"]),
+        "model_p": float(anova.loc[1, "p"]),
+        "n_runs": n,
+        "n_parameters": p + 1,
+        "n_blocks": nb + 1,
+        "block_effects": {k: float(v) for k, v in coef[blocks.columns].items()},
+    }
+    return RSMFit(factors=list(factors), terms=terms, response=response,
+                  coefficients=coef[["Intercept"] + terms], anova=anova, stats=summary,
+                  fitted=np.asarray(res.fittedvalues), residuals=np.asarray(res.resid), results=res)
 
 
 # ----------------------------------------------------------------------------- reduction

@@ -14,7 +14,7 @@ from pathlib import Path
 import pandas as pd
 
 from demcal.errors import UserError
-from demcal.stats.rsm import factor_name_problem
+from demcal.stats.rsm import BLOCK, factor_name_problem
 
 # Factor ids: any identifier (X4, fs, mu_s_RRS); demcal.stats.rsm.factor_name_problem has the rest
 # of the rule (no ':', '*', '^', no X1X2-like concatenation).  X-numbered ids keep the paper's term
@@ -107,7 +107,8 @@ def read_factors(path, kind: str = "pb") -> pd.DataFrame:
 
 def read_runs(path, factors: pd.DataFrame, response: str = DEFAULT_RESPONSE,
               max_level: float = 1.0) -> pd.DataFrame:
-    """Read a coded run table: run, one column per factor in ``factors``, and the response column.
+    """Read a coded run table: run, one column per factor in ``factors``, the response column, and
+    optionally ``block`` (the seed replicate of a run: replicated designs are analysed in blocks).
 
     A factor column not in the factor table, a missing factor or response column, a non-numeric
     cell, or a coded level beyond +-``max_level`` stops with the file, row and column named.
@@ -140,5 +141,7 @@ def read_runs(path, factors: pd.DataFrame, response: str = DEFAULT_RESPONSE,
                                 f"[-{max_level:g}, {max_level:g}]")
             out[c] = v
         out[response] = _number(path, i, response, rec[response])
+        if BLOCK in rec:  # the seed replicate a run belongs to (a block of the ANOVA)
+            out[BLOCK] = rec[BLOCK]
         rows.append(out)
     return pd.DataFrame(rows)
