@@ -231,15 +231,7 @@ def fit_rsm(runs: pd.DataFrame, factors: list[str], response: str,
     if blocks is not None:
         return _fit_blocked(runs, factors, response, terms, X, y, blocks)
     n, p = X.shape
-    if np.linalg.matrix_rank(X.to_numpy()) < p:
-        raise UserError(f"the design cannot estimate all terms of the model ({', '.join(terms)}): "
-                        "the model matrix is rank deficient")
-    if n <= p:
-        raise UserError(f"{n} runs cannot fit {p} parameters with any residual left")
-    res = sm.OLS(y, X).fit()
-    rss, df_res = float(res.ssr), int(n - p)
-    mse = rss / df_res
-    sst = float(((y - y.mean()) ** 2).sum())
+    res, rss, df_res, mse, sst = _ols(X, y, terms)
     Xa = X.to_numpy()
 
     rows = [("model", sst - rss, p - 1)]
@@ -278,6 +270,20 @@ def fit_rsm(runs: pd.DataFrame, factors: list[str], response: str,
     return RSMFit(factors=list(factors), terms=terms, response=response,
                   coefficients=pd.Series(res.params, index=X.columns), anova=anova, stats=summary,
                   fitted=fitted, residuals=np.asarray(res.resid), results=res)
+
+
+def _ols(X: pd.DataFrame, y: np.ndarray, terms: list[str], with_blocks: str = ""):
+    """(statsmodels result, residual SS, residual df, MSE, total SS) of y on X, refused when the
+    design cannot estimate the terms or leaves no residual."""
+    n, p = X.shape
+    if np.linalg.matrix_rank(X.to_numpy()) < p:
+        raise UserError(f"the design cannot estimate all terms of the model ({', '.join(terms)}){with_blocks}: "
+                        "the model matrix is rank deficient")
+    if n <= p:
+        raise UserError(f"{n} runs cannot fit {p} parameters{with_blocks} with any residual left")
+    res = sm.OLS(y, X).fit()
+    rss, df_res = float(res.ssr), int(n - p)
+    return res, rss, df_res, rss / df_res, float(((y - y.mean()) ** 2).sum())
 
 
 def _error_rows(anova, rss, df_res, ss_pe, df_pe, ss_total, df_total):
@@ -320,14 +326,7 @@ def _fit_blocked(runs, factors, response, terms, X, y, blocks) -> "RSMFit":
     Xb = pd.concat([X[["Intercept"]], blocks, X[terms]], axis=1)
     n, p_all = Xb.shape
     nb, p = blocks.shape[1], len(terms)
-    if np.linalg.matrix_rank(Xb.to_numpy()) < p_all:
-        raise UserError(f"the blocked design cannot estimate all terms ({', '.join(terms)}): rank deficient")
-    if n <= p_all:
-        raise UserError(f"{n} runs cannot fit {p_all} parameters (with {nb + 1} blocks) with any residual left")
-    res = sm.OLS(y, Xb).fit()
-    rss, df_res = float(res.ssr), int(n - p_all)
-    mse = rss / df_res
-    sst = float(((y - y.mean()) ** 2).sum())
+    res, rss, df_res, mse, sst = _ols(Xb, y, terms, f" (with {nb + 1} blocks)")
     ss_block = sst - _rss(Xb.iloc[:, : 1 + nb].to_numpy(), y)
     Xa = Xb.to_numpy()
     rows = [("block", ss_block, nb), ("model", sst - ss_block - rss, p)]
