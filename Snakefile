@@ -20,11 +20,12 @@ include: "workflow/rules/verify.smk"
 include: "workflow/rules/bending.smk"
 include: "workflow/rules/reanalysis.smk"
 include: "workflow/rules/convergence.smk"
+include: "workflow/rules/refine.smk"
 include: "workflow/rules/simulation.smk"  # every YADE run: one rule template, after the stages it serves
 include: "workflow/rules/report.smk"
 
 
-localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, bending_summary, piles, study_summary, reanalysis, convergence, conv_table
+localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, bending_summary, piles, study_summary, reanalysis, convergence, conv_table, refine_line, refine_levels, refine_decide, calibration
 
 
 rule all:
@@ -42,4 +43,5 @@ rule all:
         "results/summary.html",
         "results/reanalysis/pb_significance.csv",
         BENDING_TARGETS,
+        REFINE_TARGETS,
 

@@ -36,6 +36,14 @@ def named_config(source=CONFIG_DIR / "tiny.yaml") -> dict:
     return cfg
 
 
-def write_named_config(path) -> str:
-    path.write_text(yaml.safe_dump(named_config(), sort_keys=False))
+# The refine stage at CI size: every step (line, decisions as checkpoints, runs, the final answer)
+# in at most 12 runs; a verified calibration at tiny needs ~100 seeds (docs/calibration.md).
+REDUCED_REFINE = {"refine": True, "tolerance_deg": 5.0, "max_runs": 12, "first_seeds": 3, "max_seeds": 6}
+
+
+def write_named_config(path, refine: dict | None = None) -> str:
+    cfg = named_config()
+    if refine:
+        cfg["calibration"] = dict(refine)
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
     return str(path)

@@ -20,7 +20,7 @@ import pytest
 from demcal.paths import ROOT
 from demcal.stats import designs, tables
 
-from .named_factors import NAMES, write_named_config
+from .named_factors import NAMES, REDUCED_REFINE, write_named_config
 
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 
@@ -36,7 +36,7 @@ def smk(workdir, *args, timeout=3600):
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     wd = Path(os.environ.get("DEMCAL_E2E_WORKDIR") or tmp_path_factory.mktemp("tiny"))
-    write_named_config(wd / "study_named.yaml")
+    write_named_config(wd / "study_named.yaml", refine=REDUCED_REFINE)
     res = smk(wd, "-j2", "--keep-going", "--rerun-incomplete")
     assert res.returncode == 0, res.stdout[-5000:] + res.stderr[-5000:]
     rep = smk(wd, "--report", str(wd / "results" / "report.html"), timeout=600)
@@ -56,6 +56,7 @@ EXPECTED = [
     "verify/summary.json", "verify/verification.png", "verify/runs.csv",
     "verify/piles.png", "bending/summary.json", "bending/runs.csv", "bending/curves.png", "bending/mats.png",
     "summary.html", "summary.md", "comparison_with_paper.csv", "report.html",
+    "refine/line.json", "calibrated/calibration.json", "calibrated/rounds.csv", "calibrated/rounds.png",
 ]
 
 
@@ -146,6 +147,36 @@ def test_bending_summary_agrees_with_runs(workdir):
     assert s["r2_mean_curve"] is None and "measured_curve_csv" in s["r2_reason"]  # tiny has no measured curve
     assert (r / "bending" / "curves.png").stat().st_size > 10_000
     assert "Bending verification (2 seeds)" in (r / "summary.md").read_text()
+
+
+def test_refine_stage_ends_with_one_answer(workdir):
+    """The reduced refine stage: rounds as checkpoint decisions, each round's runs at its point's
+    levels with the refine seeds, and calibration.json agreeing with them."""
+    r = workdir / "results"
+    cal = json.loads((r / "calibrated" / "calibration.json").read_text())
+    assert cal["status"] in ("calibrated", "not_calibrated") and cal["reason"]
+    if cal["status"] == "not_calibrated":
+        assert cal["reason"].split(":")[0] in ("budget spent", "target outside the box",
+                                               "noise too large for the tolerance")
+    rounds = pd.read_csv(r / "calibrated" / "rounds.csv")
+    decisions = sorted((r / "refine" / "decisions").glob("*.json"), key=lambda p: int(p.stem))
+    assert len(rounds) == cal["rounds"] == len(decisions) - 1 >= 1
+    used = set()
+    for k, row in rounds.iterrows():
+        d = json.loads(decisions[k].read_text())
+        assert d["action"] == "simulate" and d["n_seeds"] == row["seeds"]
+        angles = []
+        for seed in range(5001, 5001 + d["n_seeds"]):
+            res = json.loads((r / "refine" / "points" / d["point"] / "runs" / str(seed) / "result.json").read_text())
+            assert res["seed"] == seed
+            for name in ("mur_RRS", "gamma_RRS", "gamma_RHB_RRS"):
+                assert math.isclose(res["factor_levels"][name], row[name], rel_tol=1e-9)
+            angles.append(res["angle_deg"])
+            used.add((d["point"], seed))
+        assert math.isclose(row["mean_deg"], sum(angles) / len(angles), rel_tol=1e-12)
+    assert cal["refine_runs"] == len(used) <= 12
+    assert cal["dem_runs"] == 8 + 14 + 2 + len(used)
+    assert "Calibration status:" in (r / "summary.md").read_text()
 
 
 def test_report_renders(workdir):

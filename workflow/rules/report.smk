@@ -13,6 +13,7 @@ rule study_summary:
         pb_runs="results/pb/runs_detail.csv",
         bbd_runs="results/bbd/runs_detail.csv",
         **({"bending": "results/bending/summary.json"} if BENDING_ON else {}),
+        **({"calibration": "results/calibrated/calibration.json"} if REFINE_ON else {}),
     output:
         html=report("results/summary.html", caption="../report/summary.rst", category="1. Study summary"),
         comparison="results/comparison_with_paper.csv",

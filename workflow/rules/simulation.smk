@@ -107,3 +107,20 @@ use rule pb_run as conv_run with:
         # the profile's limit times the variant's cost: a lab-speed rung runs ~30x a factor-30 base
         runtime=lambda wc: max(1, round(job_runtime_min(wc.cprofile) * conv.cost_multiplier(
             config["profiles"][wc.cprofile], CONV_VARIANTS[wc.cprofile][wc.variant]))),
+
+
+# refinement: a point on the refinement line (refine.smk), one run per seed of the refine seed list
+use rule pb_run as refine_run with:
+    input:
+        code=YADE_CODE["repose"],
+        levels="results/refine/points/{point}/levels.json",
+    output:
+        result="results/refine/points/{point}/runs/{seed}/result.json",
+        image="results/refine/points/{point}/runs/{seed}/pile.png",
+    params:
+        row=None,
+        select=lambda wc, input: f"--levels {input.levels} --seed {wc.seed}",
+    log:
+        "logs/refine/{point}/run_{seed}.log",
+    benchmark:
+        "results/benchmarks/refine/{point}/run_{seed}.tsv"

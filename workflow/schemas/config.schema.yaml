@@ -385,6 +385,22 @@ properties:
       starts: {type: integer, minimum: 1, default: 64}
       seed: {$ref: "#/$defs/seed", default: 0}
 
+  calibration:
+    description: >-
+      the refine stage after verification (docs/calibration.md): correct the optimum along the
+      model's steepest direction until the 95 % interval of the simulated mean angle lies inside
+      target +- tolerance_deg, or stop with the reason (results/calibrated/calibration.json)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      refine: {type: boolean, default: false, description: run the refine stage (part of the default target)}
+      tolerance_deg: {$ref: "#/$defs/positive", default: 2.0}
+      max_runs: {type: integer, minimum: 2, default: 100, description: DEM runs the refine stage may spend}
+      first_seeds: {type: integer, minimum: 2, default: 8, description: seeds of a searching round}
+      max_seeds: {type: integer, minimum: 2, default: 60, description: seeds of one setting at most}
+      seed_base: {$ref: "#/$defs/seed", default: 5000, description: "the refine seeds are seed_base + 1, + 2, ..."}
+
   verification:
     type: object
     additionalProperties: false

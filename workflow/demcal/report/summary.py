@@ -109,8 +109,22 @@ def columns_sentence(cols: dict | None) -> str:
             "far from those runs, narrow response_surface.ranges towards it.")
 
 
+def calibration_sentence(c: dict | None) -> str:
+    """The refine stage's final answer in one line (empty when the stage is off)."""
+    if not c:
+        return ""
+    r = c.get("verified") or c.get("last_round") or {}
+    got = (f"{r['mean_deg']:.2f} deg, 95 % interval [{r['ci95_deg'][0]:.2f}, {r['ci95_deg'][1]:.2f}] over "
+           f"{r['n_seeds']} seeds" if r else "no round")
+    return (f"Calibration status: {c['status'].upper()} at target {c['target_deg']:g} +- {c['tolerance_deg']:g} deg "
+            f"({'verified' if c['status'] == 'calibrated' else 'last round'}: {got}; {c['rounds']} rounds, "
+            f"{c['dem_runs']} DEM runs, {c['run_seconds']:.0f} s of runs; paper: {c['paper']['verified_deg']} deg, "
+            f"{c['paper']['relative_error_percent']} %). {c['reason']}.")
+
+
 def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened_config,
-          anova_full=None, anova_reduced=None, bending=None, pb_runs=None, bbd_runs=None) -> dict:
+          anova_full=None, anova_reduced=None, bending=None, pb_runs=None, bbd_runs=None,
+          calibration=None) -> dict:
     pb = pd.read_csv(pb_sig)
     mod = _load(models)
     opt = _load(optimum)
@@ -169,6 +183,7 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
         "equation": mod["reduced"]["equation_coded"],
         "verification": ver,
         "bending": bend,
+        "calibration": _load(calibration) if calibration else None,
         "screened_config": screened_config,
         "standing_columns": {"Plackett-Burman": standing_columns(pb_runs),
                              "Box-Behnken": standing_columns(bbd_runs),
@@ -180,6 +195,7 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
 def render_markdown(s: dict, study_name: str) -> str:
     h, v = s["head"], s["head"]["verification"]
     lines = [f"# Study summary: {study_name}", "",
+             *([calibration_sentence(h["calibration"]), ""] if h.get("calibration") else []),
              "Calibrated parameters (actual units): " + ", ".join(f"{k} = {x:.4g}" for k, x in h["calibrated"].items()),
              "",
              f"Reduced model: R2 = {h['R2_reduced']:.3f}, adj. R2 = {h['R2_adj_reduced']:.3f}; {h['equation']}",
@@ -222,6 +238,7 @@ def render_html(s: dict, study_name: str) -> str:
 <style>body{{font-family:sans-serif;max-width:60em;margin:1em}} table{{border-collapse:collapse}}
 td,th{{border:1px solid #ccc;padding:2px 8px;text-align:left}}</style></head><body>
 <h1>Study summary: {e(study_name)}</h1>
+<p><b>{e(calibration_sentence(h.get("calibration")))}</b></p>
 <h2>Calibrated parameters (actual units)</h2><table>{cal}</table>
 <p>Chosen by <b>{e(h['rule'])}</b> among {h['n_solutions']} solutions that hit the target; model prediction
 {h['predicted_deg']:.2f} deg.</p>

@@ -1,0 +1,68 @@
+"""The refine stage's pieces outside YADE: the line from the reduced model, point ids, levels,
+and the final answer's table (calibration.json)."""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from demcal.calibrate.line import gradient, point_id, point_levels, refinement_line
+from demcal.calibrate.summary import calibration_summary
+from demcal.errors import UserError
+
+FACTORS = pd.DataFrame({"factor": ["X6", "X9", "X10"], "parameter": ["rolling_friction", "surface_energy",
+                        "surface_energy"], "pair": ["RRS-RRS", "RRS-RRS", "RHB-RRS"], "low": [0.02, 0.1, 0.2],
+                        "high": [0.06, 0.7, 0.8], "unit": ["", "J/m2", "J/m2"]})
+COEF = {"Intercept": 39.5, "X9": 23.9, "X10": 7.0, "X9X10": -2.0, "X10^2": -4.1}
+
+
+def poly(x):
+    x6, x9, x10 = x
+    return 39.5 + 23.9 * x9 + 7.0 * x10 - 2.0 * x9 * x10 - 4.1 * x10 ** 2
+
+
+def test_gradient_matches_finite_differences():
+    at = {"X6": 0.3, "X9": -0.2, "X10": 0.4}
+    g = gradient(COEF, ["X6", "X9", "X10"], at)
+    x, h = np.array([0.3, -0.2, 0.4]), 1e-6
+    fd = [(poly(x + h * e) - poly(x - h * e)) / (2 * h) for e in np.eye(3)]
+    assert np.allclose(g, fd, atol=1e-6) and g[0] == 0.0
+
+
+def test_line_starts_at_the_optimum_and_levels_stay_in_the_box():
+    opt = {"coded": {"X6": 0.0, "X9": -0.04, "X10": -0.14}}
+    line = refinement_line({"reduced": {"coefficients": COEF}}, opt, FACTORS)
+    assert np.isclose(np.linalg.norm(line["direction"]), 1.0) and line["model_slope"] > 20
+    at0 = point_levels(line, FACTORS, 0.0)
+    assert np.isclose(at0["X9"], 0.4 + (-0.04) * 0.3) and at0["X6"] == 0.04
+    far = point_levels(line, FACTORS, 50.0)  # clipped to the box, not beyond
+    assert far["X9"] <= 0.7 + 1e-12 and far["X10"] <= 0.8 + 1e-12
+
+
+def test_flat_model_is_refused():
+    with pytest.raises(UserError, match="flat"):
+        refinement_line({"reduced": {"coefficients": {"Intercept": 30.0}}},
+                        {"coded": {"X6": 0, "X9": 0, "X10": 0}}, FACTORS)
+
+
+@pytest.mark.parametrize("s", [0.0, 0.408211, -0.25, 1.5])
+def test_point_id_round_trips(s):
+    pid = point_id(s)
+    back = float(pid[2:].replace("_", ".")) * (1 if pid[1] == "p" else -1)
+    assert back == pytest.approx(s, abs=1e-6) and "." not in pid and "-" not in pid
+
+
+def test_summary_of_a_calibrated_refinement():
+    rows = [{"round": 0, "position": 0.0, "point": "sp0_000000", "seeds": 4, "angles": [25.0, 27.0, 26.0, 28.0],
+             "X6": 0.04, "X9": 0.39, "X10": 0.46},
+            {"round": 1, "position": 0.45, "point": "sp0_450000", "seeds": 6,
+             "angles": [37.0, 37.5, 36.8, 37.9, 37.2, 37.6], "X6": 0.04, "X9": 0.51, "X10": 0.51}]
+    final = {"action": "calibrated", "reason": "inside"}
+    s, table = calibration_summary(final, rows, FACTORS, 37.36, 2.0, n_runs=40, run_seconds=1200.0,
+                                   profile="tiny", refine_runs=10)
+    assert s["status"] == "calibrated" and s["rounds"] == 2 and s["dem_runs"] == 40
+    v = s["verified"]
+    assert v["n_seeds"] == 6 and v["ci95_deg"][0] < v["mean_deg"] < v["ci95_deg"][1]
+    assert abs(v["mean_deg"] - 37.36) + (v["ci95_deg"][1] - v["mean_deg"]) <= 2.0
+    assert s["parameters"]["X9"] == {"value": 0.51, "unit": "J/m2", "parameter": "surface_energy", "pair": "RRS-RRS"}
+    assert list(table["inside"]) == [False, True]
