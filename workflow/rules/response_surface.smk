@@ -6,7 +6,7 @@
 SCREEN_INPUT = "results/pb/pb_significance.csv" if config["response_surface"]["from_screening"] else []
 
 
-rule bbd_setup:
+checkpoint bbd_setup:  # a checkpoint: the runs are judged against the design it wrote
     input:
         screen=SCREEN_INPUT,
     output:

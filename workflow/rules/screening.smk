@@ -1,7 +1,7 @@
 # Plackett-Burman screen: the design, its runs collected (pb_run: simulation.smk), the significance analysis.
 
 
-rule pb_setup:
+checkpoint pb_setup:  # a checkpoint: the runs are judged against the design it wrote
     output:
         factors="results/pb/factors.csv",
         design="results/pb/design.csv",

@@ -3,13 +3,16 @@
 # run (a design row, the optimum's levels file, a profile variant) is its `select` parameter.
 # Rerun triggers: the physics hash (params), the test's YADE sources (inputs), and for a design run its
 # own row of design.csv (params.row: a new range or centre point reruns only the rows it changes).
+# The set-up rules are checkpoints and a run asks for its design through them, so a run is judged
+# (row, physics) only after its design is current: otherwise Snakemake defers the parameter check
+# of a job whose upstream reruns, and a changed row would not rerun in that call.
 # `use rule ... with:` replaces input, output, log and benchmark, and overrides params by name.
 
 
 rule pb_run:
     input:
         code=YADE_CODE["repose"],
-        design=ancient("results/pb/design.csv"),
+        design=lambda wc: ancient(checkpoints.pb_setup.get().output.design),
     output:
         result="results/pb/runs/{run}/result.json",
         image="results/pb/runs/{run}/pile.png",
@@ -36,7 +39,7 @@ rule pb_run:
 use rule pb_run as bbd_run with:
     input:
         code=YADE_CODE["repose"],
-        design=ancient("results/bbd/design.csv"),
+        design=lambda wc: ancient(checkpoints.bbd_setup.get().output.design),
         screen=SCREEN_INPUT,
     output:
         result="results/bbd/runs/{run}/result.json",
