@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from demcal.calibrate.line import gradient, point_id, point_levels, refinement_line
+from demcal.calibrate.line import gradient, point_id, point_levels, position_of, refinement_line
 from demcal.calibrate.summary import calibration_summary
 from demcal.errors import UserError
 
@@ -48,8 +48,7 @@ def test_flat_model_is_refused():
 @pytest.mark.parametrize("s", [0.0, 0.408211, -0.25, 1.5])
 def test_point_id_round_trips(s):
     pid = point_id(s)
-    back = float(pid[2:].replace("_", ".")) * (1 if pid[1] == "p" else -1)
-    assert back == pytest.approx(s, abs=1e-6) and "." not in pid and "-" not in pid
+    assert position_of(pid) == pytest.approx(s, abs=1e-6) and "." not in pid and "-" not in pid
 
 
 def test_summary_of_a_calibrated_refinement():

@@ -53,3 +53,8 @@ def point_levels(line: dict, factors: pd.DataFrame, position: float) -> dict:
 def point_id(position: float) -> str:
     """A file-name id of a position on the line (same position, same id: its runs are reused)."""
     return f"s{position:+.6f}".replace("+", "p").replace("-", "m").replace(".", "_")
+
+
+def position_of(pid: str) -> float:
+    """The position a point id names (the inverse of :func:`point_id`, to 6 decimals)."""
+    return float(pid[2:].replace("_", ".")) * (1.0 if pid[1] == "p" else -1.0)
