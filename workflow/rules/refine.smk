@@ -5,7 +5,7 @@
 # files; a round at a setting already simulated reuses its runs.
 import json
 
-from demcal.calibrate.line import point_id
+from demcal.calibrate.line import round_run_files
 
 REFINE = config["calibration"]
 REFINE_ON = bool(REFINE["refine"])
@@ -25,7 +25,7 @@ def decision(k):
 
 
 def round_runs(d):
-    return [f"results/refine/points/{d['point']}/runs/{s}/result.json" for s in REFINE_SEEDS[: d["n_seeds"]]]
+    return round_run_files(d, REFINE_SEEDS)
 
 
 def inputs_before(k):

@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pandas as pd
 from demcal.calibrate.figures import rounds_figure
-from demcal.calibrate.line import point_levels
+from demcal.calibrate.line import point_levels, round_run_files
 from demcal.calibrate.summary import calibration_summary
 from demcal.files import load_result
 from demcal.rule_log import to_log
@@ -18,7 +18,7 @@ final = json.loads(Path(smk.input.decision).read_text())
 decisions = [json.loads(Path(f).read_text()) for f in smk.input.decisions]
 rows = []
 for d in decisions:
-    files = [f"results/refine/points/{d['point']}/runs/{s}/result.json" for s in p.seeds[: d["n_seeds"]]]
+    files = round_run_files(d, p.seeds)
     angles = [float(load_result(f)[p.measure]) for f in files]
     rows.append({"round": d["round"], "position": d["position"], "point": d["point"], "seeds": d["n_seeds"],
                  "angles": angles, **point_levels(line, factors, d["position"])})

@@ -2,7 +2,7 @@
 import json
 from pathlib import Path
 
-from demcal.calibrate.line import point_id
+from demcal.calibrate.line import point_id, round_run_files
 from demcal.calibrate.refine import Round, RefinementRule
 from demcal.files import load_result
 from demcal.rule_log import to_log
@@ -17,7 +17,7 @@ rule = RefinementRule(start=line["start"], direction=line["direction"], model_sl
 rounds = []
 for path in smk.input.decisions:
     d = json.loads(Path(path).read_text())
-    files = [f"results/refine/points/{d['point']}/runs/{s}/result.json" for s in p.seeds[: d["n_seeds"]]]
+    files = round_run_files(d, p.seeds)
     rounds.append(Round(d["position"], [float(load_result(f)[p.measure]) for f in files],
                         list(map(float, rule.setting(d["position"])))))
 dec = rule.decide(rounds)

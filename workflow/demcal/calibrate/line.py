@@ -58,3 +58,8 @@ def point_id(position: float) -> str:
 def position_of(pid: str) -> float:
     """The position a point id names (the inverse of :func:`point_id`, to 6 decimals)."""
     return float(pid[2:].replace("_", ".")) * (1.0 if pid[1] == "p" else -1.0)
+
+
+def round_run_files(decision: dict, seeds: list[int]) -> list[str]:
+    """The result.json files of the round a decision asked for: its point, the first n seeds."""
+    return [f"results/refine/points/{decision['point']}/runs/{s}/result.json" for s in seeds[: decision["n_seeds"]]]
