@@ -67,7 +67,12 @@ repose_test:                      # the paper prints no cylinder size: 60 mm is 
   wall_material: steel
   settled_solid_fraction: 0.55    # to size the sample: solid volume = fraction x filled volume
 
-profile: standard
+# The default study runs at `tiny` so that `make reproduce` ends with a verified calibration on 2
+# cores in under 2 h (docs/calibration.md, "Choosing the default"): the seed-to-seed spread, not the
+# design, sets the price of a verified mean, and a `standard` run costs 14x a `tiny` one. No profile
+# is converged (docs/profiles-and-convergence.md): the calibrated parameters hold for the model at
+# this profile, not for the real material. PROFILE=standard (make) or --config profile=... switches.
+profile: tiny
 
 # Fidelity profiles. particle_scale s multiplies every particle length (coarse graining); the
 # surface energy is multiplied by s^2 so the Bond number (adhesion / weight) stays the paper's.
@@ -209,6 +214,18 @@ optimisation:
   choose: nearest_center          # several optima hit one target: verify the one nearest the centre
   starts: 64
   seed: 0
+
+# Refine stage (docs/calibration.md): correct the optimum until the 95 % interval of the simulated
+# mean angle lies inside target +- tolerance_deg. At tiny the seed spread is sd ~7-8.5 deg, so a
+# +-1 deg interval needs ~400-600 seeds at one setting (2-3 h of 2 cores for that round alone);
+# +-2 deg needs ~100-150, which fits the 2 h the default study may take.
+calibration:
+  refine: true
+  tolerance_deg: 2.0
+  max_runs: 300                   # refine runs; at tiny ~35 s each on a loaded core: ~90 min on 2 cores
+  first_seeds: 8
+  max_seeds: 250
+  seed_base: 5000
 
 verification:
   seeds: [3001, 3002, 3003, 3004, 3005]

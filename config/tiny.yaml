@@ -25,6 +25,13 @@ response_surface:
   center_points: 2                # 12 edge + 2 centre = 14 runs (2 centres give 1 pure-error df)
   reduction: backward
   drop: null
+# Refine stage at CI size: at tiny's seed spread (sd ~7 deg) a +-4 deg interval needs ~30 seeds at the
+# final setting (docs/calibration.md, "What it costs"); the default study's +-2 deg needs ~100-150.
+calibration:
+  tolerance_deg: 4.0
+  max_runs: 60
+  first_seeds: 6
+  max_seeds: 40
 verification:
   seeds: [3001, 3002]
   bending:

@@ -128,14 +128,18 @@ def test_verify_summary_agrees_with_runs(workdir):
 def test_bending_summary_agrees_with_runs(workdir):
     r = workdir / "results"
     s = json.loads((r / "bending" / "summary.json").read_text())
-    opt = json.loads((r / "optimum" / "optimum.json").read_text())
+    # the mats are made at the final setting: the refine stage's, which calibration.json reports
+    final = json.loads((r / "calibrated" / "levels.json").read_text())["calibrated"]
+    cal = json.loads((r / "calibrated" / "calibration.json").read_text())
+    assert final == {k: v["value"] for k, v in cal["parameters"].items()} == s["calibrated"]
+    assert s["setting"] == "the calibrated setting (refine stage)"
     assert s["seeds"] == [1, 2] and s["n_repeats"] == 2 and s["profile"] == "tiny"
     peaks = []
     for seed, row in zip(s["seeds"], s["runs"]):
         res = json.loads((r / "bending" / "runs" / str(seed) / "result.json").read_text())
         assert res["seed"] == seed == row["seed"]
         assert row["bending_strength_Pa"] == res["bending_strength_Pa"]
-        for k, v in opt["calibrated"].items():  # made at the same optimum as the repose verification
+        for k, v in final.items():
             assert math.isclose(res["factor_levels"][k], v, rel_tol=1e-8)
         peaks.append(res["bending_strength_Pa"])
     assert s["strengths_Pa"] == peaks
@@ -146,7 +150,9 @@ def test_bending_summary_agrees_with_runs(workdir):
                         rel_tol=1e-9)
     assert s["r2_mean_curve"] is None and "measured_curve_csv" in s["r2_reason"]  # tiny has no measured curve
     assert (r / "bending" / "curves.png").stat().st_size > 10_000
-    assert "Bending verification (2 seeds)" in (r / "summary.md").read_text()
+    md = (r / "summary.md").read_text()
+    assert "Bending verification (2 seeds at the calibrated setting (refine stage))" in md
+    assert "How far profile 'tiny' is from convergence" in md and "100x softer" in md
 
 
 def test_refine_stage_ends_with_one_answer(workdir):

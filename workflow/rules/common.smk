@@ -104,5 +104,10 @@ BENDING_SEEDS = [int(s) for s in config["verification"]["bending"]["seeds"]] if 
 BENDING_PHYSICS = bending_physics_hash(config, PROFILE) if BENDING_ON else None
 _curve = config.get("bending_test", {}).get("measured_curve_csv") if BENDING_ON else None
 MEASURED_CURVE = str(from_root(_curve)) if _curve else None
+# The mats are made at the final setting: the refine stage's (calibrated/levels.json) when it runs,
+# else the optimum's. A refinement that moves the setting reruns the bending runs.
+BENDING_LEVELS = ("results/calibrated/levels.json" if config["calibration"]["refine"]
+                  else "results/optimum/optimum.json")
+BENDING_SETTING = "the calibrated setting (refine stage)" if config["calibration"]["refine"] else "the optimum"
 BENDING_TARGETS = ["results/bending/summary.json", "results/bending/curves.png",
                    "results/bending/mats.png"] if BENDING_ON else []

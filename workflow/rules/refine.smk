@@ -98,6 +98,7 @@ rule calibration:
     output:
         calibration="results/calibrated/calibration.json",
         rounds="results/calibrated/rounds.csv",
+        levels="results/calibrated/levels.json",
         figure=report("results/calibrated/rounds.png", caption="../report/rounds.rst", category="5. Verification"),
     params:
         settings=REFINE,

@@ -69,11 +69,12 @@ use rule pb_run as verify_run with:
         "results/benchmarks/verify/run_{seed}.tsv"
 
 
-# the mat test at the same optimum (verification.bending); off when verification.bending.enabled is false
+# the mat test at the final setting (BENDING_LEVELS: the refine stage's, else the optimum's);
+# off when verification.bending.enabled is false
 use rule pb_run as bending_run with:
     input:
         code=YADE_CODE["bending"],
-        levels="results/optimum/optimum.json",
+        levels=BENDING_LEVELS,
     output:
         result="results/bending/runs/{seed}/result.json",
         curve="results/bending/runs/{seed}/bending.csv",

@@ -29,5 +29,8 @@ summary, table = calibration_summary(final, rows, factors, float(p.target), floa
                                      refine_runs=len(set(smk.input.runs)))
 Path(smk.output.calibration).write_text(json.dumps(summary, indent=2))
 table.to_csv(smk.output.rounds, index=False)
+# the final setting as a levels file (`--levels`): what the bending verification is made at
+levels = {n: v["value"] for n, v in summary["parameters"].items()}
+Path(smk.output.levels).write_text(json.dumps({"status": summary["status"], "calibrated": levels}, indent=2))
 rounds_figure(table, summary, smk.output.figure)
 print(json.dumps(summary, indent=2))

@@ -52,7 +52,7 @@ def _bending_rows(add, b, pver):
         return "" if x is None else round(x, nd)
     add("bending measured strength (Pa)", r(b["measured_strength_Pa"]), pver.get("measured_bending_strength_Pa", ""))
     add("bending strength mean (Pa)", r(b["mean_strength_Pa"]), pver.get("simulated_bending_strength_Pa", ""),
-        f"{b['n_repeats']} seeds at the optimum, profile {b['profile']}")
+        f"{b['n_repeats']} seeds at {b.get('setting', 'the optimum')}, profile {b['profile']}")
     add("bending strength SD (Pa)", r(b["sd_strength_Pa"]), "")
     add("bending relative error (%)", r(b["relative_error_percent"], 2), pver.get("bending_relative_error_percent", ""))
     add("bending curve R2 (mean curve)", r(b["r2_mean_curve"], 4), pver.get("bending_curve_fit_R2", ""),
@@ -122,9 +122,49 @@ def calibration_sentence(c: dict | None) -> str:
             f"{c['paper']['relative_error_percent']} %). {c['reason']}.")
 
 
+def convergence_sentence(profile: str, knobs: dict | None) -> str:
+    """How far the study's fidelity profile is from the lab's conditions, with what the ladders measured
+    (docs/profiles-and-convergence.md), so nobody mistakes the profile's parameters for the material's."""
+    knobs = knobs or {}
+    k, f, g = (float(knobs.get(n, 1.0)) for n in ("stiffness_reduction", "lift_speed_factor", "geometry_scale"))
+    parts = []
+    if k != 1:
+        parts.append(f"particles {k:g}x softer than the material (measured at tiny, Table 1 centre: k = 100 "
+                     "piles 17.6 deg [12.8, 22.5] steeper than at the real stiffness)")
+    if f != 1:
+        parts.append(f"the cylinder lifted {f:g}x faster than the lab's 100 mm/min (at tiny the angle moved "
+                     "+16 deg from factor 100 to 3; at near-real adhesion the climb ends only between factors 3 and 1)")
+    if g != 1:
+        parts.append(f"cylinder and fill scaled x{g:g}")
+    head = f"How far profile '{profile}' is from convergence (docs/profiles-and-convergence.md): "
+    if not parts:
+        return head + ("real stiffness and the lab's lift speed; its time step and particle size are not yet "
+                       "shown converged.")
+    return head + "; ".join(parts) + (". No profile is shown converged: these are the parameters of the model "
+                                      "at this profile, not the real material's.")
+
+
+def _calibration_rows(add, cal, paper, popt):
+    """Rows of the refine stage's final answer: status, verified mean and interval, setting, cost."""
+    pver = paper.get("verification", {})
+    r = cal.get("verified") or cal.get("last_round")
+    add("calibration status", cal["status"], "verified (one EDEM run, 0.71 %)",
+        f"target +- {cal['tolerance_deg']:g} deg; {cal['reason']}")
+    if r:
+        add("calibrated mean (deg) [95 % interval]",
+            f"{r['mean_deg']:.2f} [{r['ci95_deg'][0]:.2f}, {r['ci95_deg'][1]:.2f}]",
+            pver.get("simulated_repose_mean_deg", ""), f"{r['n_seeds']} seeds at the final setting")
+        add("calibrated relative error (%)", round(r["relative_error_percent"], 2),
+            pver.get("repose_relative_error_percent", ""))
+    for k, v in cal["parameters"].items():
+        add(f"final {k} ({v['unit']})", round(v["value"], 4), popt.get(k, ""), "after the refine stage")
+    add("DEM runs, whole calibration", cal["dem_runs"], "", f"{cal['refine_runs']} of them in {cal['rounds']} refine rounds")
+    add("CPU of the runs (core-hours)", round(cal["run_seconds"] / 3600, 2), "", "wall s of single-threaded runs")
+
+
 def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened_config,
           anova_full=None, anova_reduced=None, bending=None, pb_runs=None, bbd_runs=None,
-          calibration=None) -> dict:
+          calibration=None, profile_knobs=None) -> dict:
     pb = pd.read_csv(pb_sig)
     mod = _load(models)
     opt = _load(optimum)
@@ -165,6 +205,9 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
     add("verification SD (deg)", None if ver["simulated_sd_deg"] is None else round(ver["simulated_sd_deg"], 3), "")
     add("verification relative error (%)", round(ver["relative_error_percent"], 2),
         pver.get("repose_relative_error_percent", ""))
+    cal = _load(calibration) if calibration else None
+    if cal:
+        _calibration_rows(add, cal, paper, popt)
     bend = _load(bending) if bending else None
     if bend:
         _bending_rows(add, bend, pver)
@@ -174,7 +217,10 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
     if bend:
         why += " " + why_bending(bend, profile)
     head = {
-        "calibrated": opt["calibrated"],
+        # the final answer: the refine stage's setting when it ran, else the model's optimum
+        "calibrated": {k: v["value"] for k, v in cal["parameters"].items()} if cal else opt["calibrated"],
+        "optimum": opt["calibrated"],
+        "convergence": convergence_sentence(profile, profile_knobs),
         "predicted_deg": opt["predicted_deg"],
         "n_solutions": opt["n_solutions"],
         "rule": opt["rule"],
@@ -183,7 +229,7 @@ def build(pb_sig, models, optimum, verify, paper_dir, profile, measure, screened
         "equation": mod["reduced"]["equation_coded"],
         "verification": ver,
         "bending": bend,
-        "calibration": _load(calibration) if calibration else None,
+        "calibration": cal,
         "screened_config": screened_config,
         "standing_columns": {"Plackett-Burman": standing_columns(pb_runs),
                              "Box-Behnken": standing_columns(bbd_runs),
@@ -196,14 +242,17 @@ def render_markdown(s: dict, study_name: str) -> str:
     h, v = s["head"], s["head"]["verification"]
     lines = [f"# Study summary: {study_name}", "",
              *([calibration_sentence(h["calibration"]), ""] if h.get("calibration") else []),
-             "Calibrated parameters (actual units): " + ", ".join(f"{k} = {x:.4g}" for k, x in h["calibrated"].items()),
+             h["convergence"], "",
+             ("Calibrated parameters after the refine stage" if h.get("calibration") else "Calibrated parameters")
+             + " (actual units): " + ", ".join(f"{k} = {x:.4g}" for k, x in h["calibrated"].items()),
              "",
              f"Reduced model: R2 = {h['R2_reduced']:.3f}, adj. R2 = {h['R2_adj_reduced']:.3f}; {h['equation']}",
              "",
              f"Optimum chosen by '{h['rule']}' among {h['n_solutions']} target-hitting solutions; model predicts "
-             f"{h['predicted_deg']:.2f} deg.",
+             f"{h['predicted_deg']:.2f} deg" + (" there (" + ", ".join(f"{k} = {x:.4g}" for k, x in h["optimum"].items())
+                                                 + "; the refine stage starts from it)" if h.get("calibration") else "") + ".",
              "",
-             f"Verification ({v['n_repeats']} seeds): {v['simulated_mean_deg']:.2f} deg"
+             f"Verification at the optimum ({v['n_repeats']} seeds): {v['simulated_mean_deg']:.2f} deg"
              + (f" +- {v['simulated_sd_deg']:.2f}" if v["simulated_sd_deg"] is not None else "")
              + f" vs target {v['target_deg']:.2f} deg: relative error {v['relative_error_percent']:.2f} %.",
              "", bending_sentence(h["bending"]),
@@ -217,7 +266,7 @@ def bending_sentence(b: dict | None) -> str:
     if not b:
         return "Bending verification: off (verification.bending.enabled is false)."
     sd = f" +- {b['sd_strength_Pa']:,.0f}" if b["sd_strength_Pa"] is not None else ""
-    text = f"Bending verification ({b['n_repeats']} seeds): strength {b['mean_strength_Pa']:,.0f}{sd} Pa"
+    text = f"Bending verification ({b['n_repeats']} seeds at {b.get('setting', 'the optimum')}): strength {b['mean_strength_Pa']:,.0f}{sd} Pa"
     if b["measured_strength_Pa"] is not None:
         text += (f" vs measured {b['measured_strength_Pa']:,.0f} Pa: relative error "
                  f"{b['relative_error_percent']:.2f} %")
@@ -239,12 +288,13 @@ def render_html(s: dict, study_name: str) -> str:
 td,th{{border:1px solid #ccc;padding:2px 8px;text-align:left}}</style></head><body>
 <h1>Study summary: {e(study_name)}</h1>
 <p><b>{e(calibration_sentence(h.get("calibration")))}</b></p>
-<h2>Calibrated parameters (actual units)</h2><table>{cal}</table>
+<p>{e(h.get("convergence", ""))}</p>
+<h2>Calibrated parameters{" after the refine stage" if h.get("calibration") else ""} (actual units)</h2><table>{cal}</table>
 <p>Chosen by <b>{e(h['rule'])}</b> among {h['n_solutions']} solutions that hit the target; model prediction
 {h['predicted_deg']:.2f} deg.</p>
 <h2>Fit quality</h2><p>Reduced model R&sup2; = {h['R2_reduced']:.3f}, adjusted R&sup2; = {h['R2_adj_reduced']:.3f}<br>
 <code>{e(h['equation'])}</code></p>
-<h2>Verification</h2><p>{v['n_repeats']} seeds: {v['simulated_mean_deg']:.2f}{sd} deg against the measured
+<h2>Verification at the optimum</h2><p>{v['n_repeats']} seeds: {v['simulated_mean_deg']:.2f}{sd} deg against the measured
 {v['target_deg']:.2f} deg: relative error <b>{v['relative_error_percent']:.2f} %</b>.</p>
 <h2>Bending verification</h2><p>{e(bending_sentence(h.get("bending")))}</p>
 <p><b>{e(columns_sentence(h.get("standing_columns")))}</b></p>
