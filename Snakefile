@@ -25,7 +25,7 @@ include: "workflow/rules/simulation.smk"  # every YADE run: one rule template, a
 include: "workflow/rules/report.smk"
 
 
-localrules: all, pb_setup, pb_collect, pb_analysis, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, bending_summary, piles, study_summary, reanalysis, convergence, conv_table, refine_line, refine_levels, refine_decide, calibration
+localrules: all, pb_setup, pb_collect, pb_analysis, target_reach, bbd_setup, bbd_collect, bbd_analysis, optimum, verify_summary, bending_summary, piles, study_summary, reanalysis, convergence, conv_table, refine_line, refine_levels, refine_decide, calibration
 
 
 rule all:

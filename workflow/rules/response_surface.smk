@@ -4,11 +4,17 @@
 # from_screening: true makes the BBD wait for the screening checkpoint (its factors are the
 # significant ones); otherwise the BBD factors are in the config and the BBD runs need no PB run.
 SCREEN_INPUT = "results/pb/pb_significance.csv" if config["response_surface"]["from_screening"] else []
+# The target-reach check (screening.smk) gates the design when it can say something: when a
+# response-surface factor was screened (always so with from_screening).
+_RS = config["response_surface"]
+REACH_INPUT = ["results/pb/target_reach.json"] if config["screening"]["check_target"] and (
+    _RS["from_screening"] or set(_RS["factors"]) & set(PB_NAMES)) else []
 
 
 checkpoint bbd_setup:  # a checkpoint: the runs are judged against the design it wrote
     input:
         screen=SCREEN_INPUT,
+        reach=REACH_INPUT,
     output:
         factors="results/bbd/factors.csv",
         design="results/bbd/design.csv",

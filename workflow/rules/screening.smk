@@ -55,6 +55,25 @@ checkpoint pb_analysis:
         "../scripts/pb_analysis.py"
 
 
+# Before the Box-Behnken design is spent: stop when the screen shows the target out of its box's
+# reach (demcal.calibrate.reach). Only asked when a response-surface factor was screened.
+rule target_reach:
+    input:
+        runs="results/pb/runs.csv",
+        factors="results/pb/factors.csv",
+    output:
+        "results/pb/target_reach.json",
+    params:
+        names=lambda wc: bbd_names(),
+        target=config["optimisation"]["target_deg"],
+        response=RESPONSE,
+        profile=PROFILE,
+    log:
+        "logs/pb/target_reach.log",
+    script:
+        "../scripts/target_reach.py"
+
+
 rule piles:
     input:
         detail="results/{stage}/runs_detail.csv",

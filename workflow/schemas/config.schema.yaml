@@ -333,6 +333,20 @@ properties:
         allOf: [{$ref: "#/$defs/factor_list"}, {minItems: 1}]
       p_threshold: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05}
       seed_base: {$ref: "#/$defs/seed", default: 1000}
+      replicates:
+        description: >-
+          runs per design point. 1 is the paper's layout (run i, seed seed_base + i); with more,
+          replicate r of every point runs with seed seed_base + r and is the r-th block of the
+          screening ANOVA (pure error from the replicates)
+        type: integer
+        minimum: 1
+        default: 1
+      check_target:
+        description: >-
+          before the response-surface design, stop when the screen's runs and first-order model show
+          the target out of the response-surface box's reach (results/pb/target_reach.json)
+        type: boolean
+        default: true
 
   response_surface:
     type: object

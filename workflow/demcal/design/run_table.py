@@ -26,8 +26,9 @@ def run_id(i: int) -> str:
 
 def pb_design(cfg) -> pd.DataFrame:
     names = pb_factor_names(cfg)
-    d = designs.plackett_burman(len(names), int(cfg["screening"]["runs"]), names=names)[names]
-    return _with_ids(d, cfg["screening"]["seed_base"])
+    sc = cfg["screening"]
+    d = designs.plackett_burman(len(names), int(sc["runs"]), names=names)[names]
+    return _with_ids(d, sc["seed_base"], int(sc.get("replicates", 1)))
 
 
 def bbd_design(cfg, names) -> pd.DataFrame:

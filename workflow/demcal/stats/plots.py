@@ -42,7 +42,7 @@ def pareto_chart(result, path, alpha: float = 0.05) -> Path:
     """|t| of every effect, largest first, with the t limit and the Bonferroni limit."""
     t = result.table.assign(t=np.sqrt(result.table["F"]) * np.sign(result.table["effect"]))
     t = t.reindex(t["t"].abs().sort_values(ascending=False).index)
-    df = result.residual_df if result.method == "residual" else len(t) / 3.0
+    df = result.residual_df if result.method.startswith("residual") else len(t) / 3.0
     t_lim = stats.t.ppf(1 - alpha / 2, df)
     bonf = stats.t.ppf(1 - alpha / (2 * len(t)), df)
     fig, ax = plt.subplots(figsize=(7, 4))

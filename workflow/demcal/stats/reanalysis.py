@@ -122,7 +122,8 @@ def reanalyze(pb_runs=None, pb_factors=None, bbd_runs=None, bbd_factors=None, dr
             "mean": sc.mean, "n_runs": sc.n_runs, "response": response,
             "effect_definition": "coded OLS coefficient = half of mean(high) - mean(low), as Design-Expert",
             "full_effects": dict(zip(sc.table["factor"], sc.table["full_effect"].astype(float))),
-            "sum_sq": dict(zip(sc.table["factor"], sc.table["sum_sq"].astype(float)))}), indent=2))
+            "sum_sq": dict(zip(sc.table["factor"], sc.table["sum_sq"].astype(float))),
+            **sc.blocks}), indent=2))  # a replicated screen: its seed blocks, lack of fit and pure error
         if plots_mod:
             files.append(plots_mod.pareto_chart(sc, out / "pb_pareto.png"))
             files.append(plots_mod.half_normal_plot(sc, out / "pb_half_normal.png"))

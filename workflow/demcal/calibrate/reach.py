@@ -1,0 +1,95 @@
+"""Can the response-surface box reach the target? Asked of the screening runs, before the
+Box-Behnken design is spent (results/pb/target_reach.json).
+
+The screen's first-order model (intercept = mean of the runs, coded effects b_i) predicts the
+response over the response-surface box with every other factor at its baseline: each response-
+surface factor contributes b_i c over its range c in the screen's coded units (extrapolated where
+the box is wider than the screen's range), the others b_i c(baseline). The target is called
+unreachable when it lies outside both that predicted range and the range the screening runs
+themselves gave, widened by a noise margin of t(0.975, df) x the runs' residual SD (Lenth's
+pseudo standard error x sqrt(N) for a saturated screen). A first-order model sees no curvature
+or interaction, so the check only stops a study whose target is far outside what the screen saw;
+`screening.check_target: false` runs the design anyway.
+"""
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+from scipy import stats
+
+from demcal.stats import screening
+
+# profile knobs that limit what a repose test can show, and what they do
+LIMITING_KNOBS = {
+    "lift_speed_factor": "x the lab's lift speed (a fast lift makes the column collapse flat)",
+    "geometry_scale": "x the cylinder and fill (with few particle diameters there is no heap to measure)",
+    "stiffness_reduction": "softer particles than the material (changes the angle by tens of degrees)",
+    "particle_scale": "x the particle size",
+}
+
+
+def _coded(value, low, high):
+    return (float(value) - (low + high) / 2) / ((high - low) / 2)
+
+
+def baseline_value(cfg, factor: str) -> float:
+    """A factor's value when a stage does not vary it: its pair property in contact.pairs."""
+    f = cfg["factors"][factor]
+    return float(cfg["contact"]["pairs"][f["pair"]][f["parameter"]])
+
+
+def screen_reach(cfg, runs: pd.DataFrame, pb_factors: pd.DataFrame, rs_names, target: float,
+                 response: str, profile: str) -> dict:
+    """The check's numbers and verdict (module docstring). `runs`: the screen's run table."""
+    names = list(pb_factors["factor"])
+    rs_names = list(rs_names)
+    out = {"target_deg": float(target), "response_surface_factors": rs_names, "screened_factors": names,
+           "profile": profile}
+    covered = [n for n in rs_names if n in names]
+    if not covered:
+        return {**out, "checked": False, "reachable": None,
+                "reason": "no response-surface factor was screened: the screen says nothing about that box"}
+    sc = screening.analyse_screening(runs, names, response)
+    b = sc.table.set_index("factor")["effect"]
+    pf = pb_factors.set_index("factor")
+    ranges = cfg["response_surface"].get("ranges") or {}
+    lo = hi = sc.mean
+    for n in names:
+        low, high = float(pf.loc[n, "low"]), float(pf.loc[n, "high"])
+        if n in rs_names:
+            r = ranges.get(n, cfg["factors"][n])
+            ends = [b[n] * _coded(r["low"], low, high), b[n] * _coded(r["high"], low, high)]
+            lo, hi = lo + min(ends), hi + max(ends)
+        else:
+            shift = b[n] * _coded(baseline_value(cfg, n), low, high)
+            lo, hi = lo + shift, hi + shift
+    y = runs[response].astype(float)
+    if sc.residual_df > 0:
+        sd, df = math.sqrt(sc.residual_ss / sc.residual_df), sc.residual_df
+    else:
+        sd, df = screening.lenth_pse(b.to_numpy()) * math.sqrt(sc.n_runs), len(names) / 3.0
+    margin = float(stats.t.ppf(0.975, df) * sd)
+    low_end, high_end = min(lo, float(y.min())) - margin, max(hi, float(y.max())) + margin
+    reachable = low_end <= target <= high_end
+    out.update({"checked": True, "reachable": bool(reachable),
+                "observed_deg": [float(y.min()), float(y.max())], "model_deg": [float(lo), float(hi)],
+                "noise_margin_deg": margin, "reach_deg": [float(low_end), float(high_end)],
+                "unscreened_response_surface_factors": [n for n in rs_names if n not in names]})
+    out["reason"] = ("the target lies inside what the screen reached" if reachable else
+                     unreachable_message(out, cfg, profile))
+    return out
+
+
+def unreachable_message(r: dict, cfg, profile: str) -> str:
+    side = "above" if r["target_deg"] > r["reach_deg"][1] else "below"
+    knobs = cfg["profiles"].get(profile, {})
+    limits = [f"{k} {knobs[k]:g} ({why})" for k, why in LIMITING_KNOBS.items() if k in knobs and float(knobs[k]) != 1]
+    return (f"target {r['target_deg']:g} deg lies {side} everything the screen reached: its runs gave "
+            f"{r['observed_deg'][0]:.1f}-{r['observed_deg'][1]:.1f} deg and its first-order model "
+            f"{r['model_deg'][0]:.1f}-{r['model_deg'][1]:.1f} deg over the response-surface box "
+            f"({', '.join(r['response_surface_factors'])}), +- {r['noise_margin_deg']:.1f} deg of noise. "
+            f"The box cannot calibrate to it at profile '{profile}'"
+            + (f", whose settings limit the pile: {'; '.join(limits)}" if limits else "")
+            + ". Widen the ranges (factors, response_surface.ranges) towards the target, or change the profile "
+              f"(profiles.{profile}); screening.check_target: false runs the design anyway")
