@@ -2,8 +2,10 @@
 #   snakemake -j2 --configfile config/examples/dry_sand.yaml
 # One particle material (spheres), one wall material, no adhesion; six contact factors screened
 # by a PB-8, a Box-Behnken on the three that matter most for a dry pile, target 33.0 deg.
-# The numbers are typical literature values for dry silica sand, stated as assumptions, not a
-# measurement: replace materials, ranges and optimisation.target_deg with your own.
+# Density, stiffness and friction ranges are typical literature values for dry silica sand; the low
+# restitution, the rolling floor and the lift speed were chosen so that the box brackets 33 deg at
+# the tiny profile (measured, below). All are assumptions, not a measurement of a sand: replace
+# materials, ranges and optimisation.target_deg with your own.
 study:
   name: dry_sand_example
   description: dry quartz sand, coarse-grained spheres, Hertz-Mindlin + rolling resistance, no cohesion
@@ -23,16 +25,21 @@ contact:
   mechanisms: [hertz_mindlin, rolling_constant_torque]   # dry: no adhesion mechanism
   default_pair: sand-sand
   pairs:
-    sand-sand:  {restitution: 0.5, static_friction: 0.5, rolling_friction: 0.15, surface_energy: 0.0}
-    sand-steel: {restitution: 0.5, static_friction: 0.4, rolling_friction: 0.10, surface_energy: 0.0}
+    # restitution 0.1 and a rolling floor (sand-steel rolling 0.5): with the first baseline (0.5, 0.10)
+    # no setting of the box piled above 28 deg at tiny (docs/calibration.md, "The sand example")
+    sand-sand:  {restitution: 0.1, static_friction: 0.6, rolling_friction: 0.25, surface_energy: 0.0}
+    sand-steel: {restitution: 0.1, static_friction: 0.55, rolling_friction: 0.5, surface_energy: 0.0}
 
 factors:
-  X1: {parameter: restitution,      pair: sand-sand,  low: 0.3,  high: 0.7}
-  X2: {parameter: static_friction,  pair: sand-sand,  low: 0.3,  high: 0.7}
-  X3: {parameter: rolling_friction, pair: sand-sand,  low: 0.05, high: 0.25}
-  X4: {parameter: restitution,      pair: sand-steel, low: 0.3,  high: 0.7}
-  X5: {parameter: static_friction,  pair: sand-steel, low: 0.2,  high: 0.6}
-  X6: {parameter: rolling_friction, pair: sand-steel, low: 0.02, high: 0.18}
+# The box of the Box-Behnken factors (X2, X3, X5) brackets 33 deg at tiny: seed 11, X1 = X4 = 0.1,
+# X6 = 0.5, measured 2026-12-15: low corner (0.3, 0.05, 0.3) 21.7 deg, centre 32.8, (0.5, 0.2, 0.4)
+# 32.2, (0.9, 0.6, 0.8) 42.9. The screen checks it again before the design (screening.check_target).
+  X1: {parameter: restitution,      pair: sand-sand,  low: 0.1,  high: 0.5}
+  X2: {parameter: static_friction,  pair: sand-sand,  low: 0.3,  high: 0.9}
+  X3: {parameter: rolling_friction, pair: sand-sand,  low: 0.05, high: 0.45}
+  X4: {parameter: restitution,      pair: sand-steel, low: 0.1,  high: 0.5}
+  X5: {parameter: static_friction,  pair: sand-steel, low: 0.3,  high: 0.8}
+  X6: {parameter: rolling_friction, pair: sand-steel, low: 0.1,  high: 0.5}
 
 repose_test:
   cylinder_inner_diameter: 0.040
@@ -43,10 +50,12 @@ repose_test:
   settled_solid_fraction: 0.58
 
 profile: tiny
+# lift 10x the lab's speed: at 100x every pile was a collapsed layer (2-14 deg in the whole first box),
+# at 10x the same grains heap (14 -> 28 deg at the first box's high corner; 117-180 s a run).
 # at rest: at most rest_moving_fraction of the grains faster than rest_speed_fraction x sqrt(g d)
 # (config/README.md, profiles); the values the example always ran with, now stated
 profiles:
-  tiny:     {particle_scale: 1.0, geometry_scale: 0.75, stiffness_reduction: 10, lift_speed_factor: 100,
+  tiny:     {particle_scale: 1.0, geometry_scale: 0.75, stiffness_reduction: 10, lift_speed_factor: 10,
              dt_safety: 0.3, settle_max_time: 1.5, rest_max_time: 2.0,
              rest_speed_fraction: 0.05, rest_moving_fraction: 0.01}
   standard: {particle_scale: 1.0, geometry_scale: 1.5, stiffness_reduction: 10, lift_speed_factor: 10,
@@ -67,6 +76,14 @@ response_surface:
 optimisation:
   target_deg: 33.0               # replace with your measured angle of repose
   measured_repeats: 5
+
+# a dry pile scatters little from seed to seed, so a +-1 deg interval needs few seeds
+calibration:
+  refine: true
+  tolerance_deg: 1.0
+  max_runs: 40
+  first_seeds: 4
+  max_seeds: 24
 
 verification:
   seeds: [3001, 3002, 3003]

@@ -36,7 +36,7 @@ def test_a_target_far_above_the_screen_stops_with_the_reason():
     assert r["checked"] and not r["reachable"]
     assert r["reach_deg"][1] < 33.0 and r["model_deg"][1] == pytest.approx(5.5 + 1.5 + 1.2, abs=1.0)
     msg = r["reason"]
-    for words in ("target 33 deg lies above", "X2, X3, X5", "profile 'tiny'", "lift_speed_factor 100",
+    for words in ("target 33 deg lies above", "X2, X3, X5", "profile 'tiny'", "lift_speed_factor 10 ",
                   "geometry_scale 0.75", "response_surface.ranges", "screening.check_target: false"):
         assert words in msg, words
 
@@ -52,7 +52,7 @@ def test_the_box_not_the_screen_range_decides():
     """A response-surface box narrower than the screen's range, on the low side of a strong factor:
     the model over that box, not the screen's full range, bounds what the design can reach."""
     cfg, runs, factors = sand_screen(lambda row: 30 + 10 * row["X2"])
-    cfg["response_surface"]["ranges"] = {"X2": {"low": 0.3, "high": 0.4}}  # coded -1 .. -0.5 of 0.3-0.7
+    cfg["response_surface"]["ranges"] = {"X2": {"low": 0.3, "high": 0.45}}  # coded -1 .. -0.5 of 0.3-0.9
     r = screen_reach(cfg, runs, factors, ["X2", "X3", "X5"], 35.0, RESPONSE, "tiny")
     assert r["model_deg"][1] == pytest.approx(30 - 5, abs=0.6)
     assert r["reachable"]  # 35 is still inside the observed runs (20-40 deg): no false stop
