@@ -1,0 +1,111 @@
+"""Localisation statistics on synthetic piles and curves: a bias is found where it was put and
+nowhere else; pure noise is flagged no more often than the nominal level."""
+import numpy as np
+import pytest
+from scipy import stats
+
+from demcal.diagnose.bending import bending_segments
+from demcal.diagnose.compression import compression_segments
+from demcal.diagnose.locate import RESIDUAL, RUNS, locate, scalar_segment, summary
+from demcal.diagnose.pile import pile_segments
+from demcal.recordings.measured import Measured
+from tests.diagnose import synthetic as syn
+
+SEEDS, REPS = 6, 3
+
+
+def flagged(rows):
+    return {(r["segment"], r["test_kind"]) for r in rows if r["flagged"]}
+
+
+def test_crest_bias_is_found_at_the_crest_only():
+    rng = np.random.default_rng(1)
+    sim = [syn.profile(rng) for _ in range(SEEDS)]
+    rec = [syn.profile(rng, crest_bias_m=-0.008) for _ in range(REPS)]  # lab crest 8 mm lower
+    rows = locate(pile_segments(sim, rec))
+    assert {seg for seg, _ in flagged(rows)} == {"crest"}
+    crest = next(r for r in rows if r["segment"] == "crest" and r["test_kind"] == RESIDUAL)
+    assert crest["direction"] == "lower" and crest["difference"] < 0
+    text = summary(rows)
+    assert len(text) == len(flagged(rows)) and "pile, crest: the recording is lower" in text[0]
+
+
+def test_shape_change_with_zero_mean_is_found_by_the_runs_test():
+    rng = np.random.default_rng(2)
+    sim = [syn.profile(rng) for _ in range(SEEDS)]
+    rec = [syn.profile(rng, flank_wave_m=0.004) for _ in range(REPS)]
+    segs = pile_segments(sim, rec)
+    everything = locate(segs)
+    runs = {r["segment"]: r["p_value"] for r in everything if r["test_kind"] == RUNS}
+    assert min(runs, key=runs.get) == "lower flank" and runs["lower flank"] < 0.01
+    # alone (2 tests to correct for) it is flagged by its shape; among all 11 tests of the pile
+    # the exact runs test on ~14 decorrelated points cannot go below p ~ 0.005: a limit of the
+    # segment length over the noise correlation length, said in docs/recordings.md
+    rows = locate([s for s in segs if s.name == "lower flank"])
+    assert ("lower flank", RUNS) in flagged(rows)
+
+
+def test_hold_relaxation_is_found_in_the_hold_only():
+    rng = np.random.default_rng(3)
+    sim = [syn.compression(rng) for _ in range(SEEDS)]
+    rec = [syn.compression(rng, decay=0.12) for _ in range(REPS)]  # the lab mat relaxes twice as much
+    rows = locate(compression_segments(sim, rec))
+    assert {seg for seg, _ in flagged(rows)} == {"force decay during the hold"}
+    row = next(r for r in rows if r["flagged"] and r["test_kind"] == RESIDUAL)
+    assert row["direction"] == "relaxing more"
+
+
+def test_post_peak_softening_is_found_after_the_peak_only():
+    rng = np.random.default_rng(4)
+    sim = [syn.bending(rng) for _ in range(SEEDS)]
+    rec = [syn.bending(rng, soft=1.6) for _ in range(REPS)]
+    rows = locate(bending_segments(sim, rec))
+    assert {seg for seg, _ in flagged(rows)} == {"post-peak softening"}
+    row = next(r for r in rows if r["flagged"] and r["test_kind"] == RESIDUAL)
+    assert row["direction"] == "softening more steeply"
+
+
+def test_one_recorded_replicate_uses_seed_noise_and_says_so():
+    rng = np.random.default_rng(5)
+    segs = bending_segments([syn.bending(rng) for _ in range(SEEDS)], [syn.bending(rng)])
+    rows = locate(segs)
+    assert all(r["noise"].startswith("seed noise only") for r in rows if r["test_kind"] == RESIDUAL)
+    assert any("seed noise only" in s for s in summary(rows))
+
+
+def test_printed_mean_without_spread():
+    """The paper's 51,009 Pa (n unknown) against 5 seeds near 37 kPa: flagged, seed noise only."""
+    sim = np.array([36990.0, 38500, 35200, 37800, 36400])
+    seg = scalar_segment("bending", "peak", "bending strength", "Pa", sim, Measured(51009.0, None, None, None))
+    (row,) = locate([seg])
+    assert row["flagged"] and row["direction"] == "higher" and row["df"] == 4
+    assert "one recorded value" in row["noise"]
+
+
+def _false_positive_runs(make, segments, n_draws, seed):
+    rng = np.random.default_rng(seed)
+    any_flag, residual_rejections, residual_tests = 0, 0, 0
+    for _ in range(n_draws):
+        rows = locate(segments([make(rng) for _ in range(SEEDS)], [make(rng) for _ in range(REPS)]))
+        any_flag += any(r["flagged"] for r in rows)
+        res = [r for r in rows if r["test_kind"] == RESIDUAL and np.isfinite(r["p_value"])]
+        residual_rejections += sum(r["p_value"] < 0.05 for r in res)
+        residual_tests += len(res)
+    return any_flag, residual_rejections, residual_tests
+
+
+@pytest.mark.parametrize("make,segments,n_draws", [
+    (syn.profile, pile_segments, 300),
+    (syn.compression, compression_segments, 300),
+    (syn.bending, bending_segments, 300),
+])
+def test_pure_noise_is_flagged_within_the_nominal_level(make, segments, n_draws):
+    any_flag, rej, n = _false_positive_runs(make, segments, n_draws, seed=10)
+    # Holm keeps the family-wise rate at 5 %: the count of draws with any flag must stay within
+    # the 99.9 % binomial bound of that rate
+    assert any_flag <= stats.binom.ppf(0.999, n_draws, 0.05), any_flag
+    # each unadjusted residual test is at its 5 % level (not only conservative): two-sided bound
+    # (tests within one draw share noise, hence the generous 99.99 % bound)
+    lo, hi = stats.binom.ppf([0.0001, 0.9999], n, 0.05)
+    assert rej <= hi, (rej, n)
+    assert rej >= 0.4 * lo, (rej, n)

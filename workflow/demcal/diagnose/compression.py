@@ -1,0 +1,92 @@
+"""Compression-curve segments: loading slope, peak force, force decay during the hold, unloading
+slope, springback. A curve is any object with time_s, displacement_m, force_N and phase
+('press'/'hold'/'unload' per point; demcal.recordings.curves.CompressionCurve).
+
+Slopes are least-squares force/displacement (the unloading one relative to the force at its start) over the points between LOW and HIGH of the phase's
+largest force (the ends bend: contact seating at the start, the ram turning at the top). The
+runs test sees each phase's force on a common grid over the range every curve covers.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from demcal.diagnose.segments import Segment, check_replicates, on_grid, slope
+
+LOW, HIGH = 0.1, 0.9
+SPRINGBACK_FORCE = 0.01  # the mat is free once the force is under 1 % of the force at unloading
+
+
+def _phase(c, name):
+    sel = np.asarray(c.phase) == name
+    return np.asarray(c.time_s, float)[sel], np.asarray(c.displacement_m, float)[sel], np.asarray(c.force_N, float)[sel]
+
+
+def _loading(c):
+    _, d, f = _phase(c, "press")
+    band = (f >= LOW * f.max()) & (f <= HIGH * f.max())
+    return slope(d[band], f[band])
+
+
+def _unloading(c):
+    # relative to the force at the start of unloading, so that force lost during the hold does not
+    # show a second time as a softer unloading: positive, the fraction of it lost per metre
+    _, d, f = _phase(c, "unload")
+    band = (f >= LOW * f[0]) & (f <= HIGH * f[0])
+    return -slope(d[band], f[band] / f[0])
+
+
+def _decay(c):
+    _, _, f = _phase(c, "hold")
+    return float((f[0] - f[-1]) / f[0])
+
+
+def _springback(c):
+    _, d_hold, _ = _phase(c, "hold")
+    _, d, f = _phase(c, "unload")
+    free = np.flatnonzero(f <= SPRINGBACK_FORCE * f[0])
+    return float(d_hold[-1] - d[free[0] if free.size else -1])
+
+
+def _common(xs):
+    return max(x.min() for x in xs), min(x.max() for x in xs)
+
+
+def compression_segments(sim_curves, rec_curves) -> list[Segment]:
+    check_replicates(sim_curves, rec_curves, what="compression curve")
+    curves = [*sim_curves, *rec_curves]
+    m = len(sim_curves)
+
+    def seg(name, words, unit, fn, grid_of=None, **kw):
+        vals = np.array([fn(c) for c in curves])
+        sc = rc = None
+        if grid_of is not None:
+            xs, ys = zip(*(grid_of(c) for c in curves))
+            lo, hi = _common(xs)
+            if hi > lo:
+                _, g = on_grid(list(xs), list(ys), lo, hi)
+                sc, rc = g[:m], g[m:]
+        return Segment("compression", name, words, unit, vals[:m], vals[m:], sc, rc, **kw)
+
+    def press(c):
+        _, d, f = _phase(c, "press")
+        return d, f
+
+    out = [seg("loading slope", f"force/displacement slope between {LOW:.0%} and {HIGH:.0%} of the peak force",
+               "N/m", _loading, press, up="stiffer", down="softer"),
+           seg("peak force", "largest force in the press phase", "N", lambda c: float(_phase(c, "press")[2].max()))]
+    has = lambda name: all((np.asarray(c.phase) == name).sum() >= 2 for c in curves)  # noqa: E731
+    if has("hold"):
+        def hold(c):
+            t, _, f = _phase(c, "hold")
+            return t - t[0], f / f[0]
+        out.append(seg("force decay during the hold", "fraction of the force lost while the ram is held still",
+                       "1", _decay, hold, up="relaxing more", down="relaxing less"))
+    if has("hold") and has("unload"):
+        def unload(c):
+            _, d, f = _phase(c, "unload")
+            return d[0] - d, f / f[0]  # abscissa increases as the ram retracts
+        out.append(seg("unloading slope", "fraction of the unloading force lost per metre of ram retraction", "1/m",
+                       _unloading, unload, up="stiffer", down="softer"))
+        out.append(seg("springback", "ram travel back until the mat carries no load", "m", _springback,
+                       up="springing back more", down="springing back less"))
+    return out

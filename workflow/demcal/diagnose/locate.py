@@ -1,0 +1,94 @@
+"""Locate a mismatch: every segment of every test checked against the combined noise, one
+multiple-testing correction over the whole family, and a sentence per flagged segment.
+
+Two tests per segment: the standardised residual (demcal.diagnose.noise: is the segment off as a
+whole?) and, where the segment is a stretch of curve, the runs test (demcal.diagnose.runs: is
+its shape off?). The correction (Holm by default: family-wise error at alpha; 'fdr_bh' for
+Benjamini-Hochberg) runs over all of them together, so the chance that pure noise flags anything
+at all stays at alpha however many segments there are. statsmodels does the correction.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from statsmodels.stats.multitest import multipletests
+
+from demcal.diagnose.noise import standardised_residual
+from demcal.diagnose.runs import MIN_RUN_POINTS, thinned_runs_test
+from demcal.diagnose.segments import Segment
+
+RESIDUAL, RUNS = "standardised residual", "runs test"
+
+
+def scalar_segment(test: str, name: str, words: str, unit: str, sim_values, measured) -> Segment:
+    """A segment from simulated values and a demcal.recordings.measured.Measured quantity: its
+    repeats when they are known, else its mean with the count of repeats behind it."""
+    if measured.repeats is not None:
+        return Segment(test, name, words, unit, np.asarray(sim_values, float), np.asarray(measured.repeats, float))
+    return Segment(test, name, words, unit, np.asarray(sim_values, float), np.array([measured.mean]), rec_n=measured.n)
+
+
+def _rows(seg: Segment) -> list[dict]:
+    base = {"test": seg.test, "segment": seg.name, "unit": seg.unit, "words": seg.words,
+            "n_sim": int(len(seg.sim)), "n_rec": int(len(seg.rec))}
+    sim, rec = np.asarray(seg.sim, float), np.asarray(seg.rec, float)
+    if not (np.isfinite(sim).all() and np.isfinite(rec).all()):
+        return [{**base, "test_kind": RESIDUAL, "statistic": math.nan, "p_value": math.nan,
+                 "direction": "", "note": "segment undefined for some curve (too few points in it)"}]
+    res = standardised_residual(sim, rec, rec_n=seg.rec_n)
+    direction = seg.up if res.difference > 0 else seg.down if res.difference < 0 else "equal"
+    rows = [{**base, "test_kind": RESIDUAL, "statistic": res.statistic, "p_value": res.p_value, "df": res.df,
+             "difference": res.difference, "se": res.se, "sim_mean": float(sim.mean()),
+             "rec_mean": float(rec.mean()), "direction": direction, "noise": res.noise}]
+    if seg.sim_curve is not None and seg.rec_curve is not None and seg.sim_curve.shape[1] >= MIN_RUN_POINTS:
+        rr = thinned_runs_test(seg.sim_curve, seg.rec_curve)
+        rows.append({**base, "test_kind": RUNS, "statistic": float(rr.runs), "p_value": rr.p_value,
+                     "expected_runs": rr.expected, "n_points": rr.n_points, "step": rr.step,
+                     "direction": "clustered signs" if rr.runs < rr.expected else "no clustering",
+                     "noise": f"signs at every {rr.step}. grid point (decorrelated by the seeds)"})
+    return rows
+
+
+def locate(segments: list[Segment], *, alpha: float = 0.05, method: str = "holm") -> list[dict]:
+    """One row per test: test, segment, test_kind, statistic, p_value, p_adjusted, flagged,
+    direction (and the numbers behind them)."""
+    rows = [r for seg in segments for r in _rows(seg)]
+    p = np.array([r["p_value"] for r in rows], float)
+    ok = np.isfinite(p)
+    adjusted = np.full(p.size, math.nan)
+    flagged = np.zeros(p.size, bool)
+    if ok.any():
+        flagged[ok], adjusted[ok], _, _ = multipletests(p[ok], alpha=alpha, method=method)
+    for r, pa, fl in zip(rows, adjusted, flagged):
+        r["p_adjusted"] = float(pa)
+        r["flagged"] = bool(fl)
+        r["correction"] = f"{method}, {int(ok.sum())} tests, alpha {alpha:g}"
+    return rows
+
+
+def _fmt(x: float, unit: str) -> str:
+    return f"{x:.4g} {unit}" if unit != "1" else f"{x:.4g}"
+
+
+def sentence(row: dict) -> str:
+    """Plain words for one flagged row."""
+    where = f"{row['test']}, {row['segment']}"
+    if row["test_kind"] == RUNS:
+        return (f"{where}: the misfit keeps one sign over long stretches ({int(row['statistic'])} runs in "
+                f"{row['n_points']} points where {row['expected_runs']:.1f} are expected; adjusted p = "
+                f"{row['p_adjusted']:.3g}): the shape differs there, not only the level.")
+    return (f"{where}: the recording is {row['direction']} than the simulation ({row['words']}: recorded "
+            f"{_fmt(row['rec_mean'], row['unit'])} vs simulated {_fmt(row['sim_mean'], row['unit'])}, "
+            f"{abs(row['statistic']):.2f} standard errors, adjusted p = {row['p_adjusted']:.3g}; noise from "
+            f"{row['noise']}).")
+
+
+def summary(rows: list[dict]) -> list[str]:
+    """A sentence per flagged row; one sentence saying so when nothing exceeds the noise."""
+    out = [sentence(r) for r in rows if r["flagged"]]
+    if not out:
+        tests = sorted({r["test"] for r in rows})
+        out = [f"No segment of {', '.join(tests)} differs beyond the noise ({rows[0]['correction']})."] if rows else []
+    notes = sorted({r["noise"] for r in rows if r.get("noise", "").startswith("seed noise only")})
+    return out + [f"Note: {n}." for n in notes]
