@@ -61,6 +61,7 @@ rule target_reach:
     input:
         runs="results/pb/runs.csv",
         factors="results/pb/factors.csv",
+        significance="results/pb/pb_significance.csv",  # the checkpoint bbd_names() may read (from_screening)
     output:
         "results/pb/target_reach.json",
     params:
