@@ -25,13 +25,15 @@ response_surface:
   center_points: 2                # 12 edge + 2 centre = 14 runs (2 centres give 1 pure-error df)
   reduction: backward
   drop: null
-# Refine stage at CI size: at tiny's seed spread (sd ~7 deg) a +-4 deg interval needs ~30 seeds at the
-# final setting (docs/calibration.md, "What it costs"); the default study's +-2 deg needs ~100-150.
+# No refine stage here: this box does not calibrate at CI size. Measured 2026-12-15 (this config,
+# tolerance 4 deg, refine seeds 5001-): the seed spread grows with the angle, sd 3.3 deg at 25 deg,
+# 7.8 deg (24 seeds) at 39 deg where standing columns mix with heaps, so after 41 runs the best
+# round was 39.53 +- 3.43 deg (23 seeds) and +-4 deg needed ~35 seeds at a setting closer to target:
+# more than 60 runs, ~25 min of 2 cores on top of this study's ~10 (docs/calibration.md). The
+# default study (config.yaml) is the verified calibration; the CI test runs this study with a
+# reduced refine stage to exercise every step.
 calibration:
-  tolerance_deg: 4.0
-  max_runs: 60
-  first_seeds: 6
-  max_seeds: 40
+  refine: false
 verification:
   seeds: [3001, 3002]
   bending:
