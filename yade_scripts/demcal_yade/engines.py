@@ -23,6 +23,9 @@ def standard_engines(contact_model=None, gravity=(0, 0, -9.81), extra_after=(), 
             [ip2],
             [law],
         ),
+        # mechanisms that add forces of their own (capillary bridges) act here, before the
+        # integrator reads the forces
+        *(contact_model.force_engines() if contact_model is not None else ()),
         # default: no numerical damping, all dissipation comes from the contact law, as in EDEM
         NewtonIntegrator(gravity=gravity, damping=damping, label="newton"),
         *extra_after,

@@ -6,7 +6,10 @@ A mechanism is one module here that subclasses `Mechanism` and registers itself 
   - add keyword arguments to the Ip2 functor / Law2 functor (`ip2_kwargs`, `law_kwargs`),
   - ask for per-interaction overrides of contact properties that YADE's Ip2 cannot set per
     material pair (`interaction_overrides`, applied by one shared updater, see below),
-  - add engines (`engines`), e.g. a bonding step or a capillary-bridge law.
+  - add engines (`engines`, run after the integrator), e.g. a bonding step or an updater,
+  - add force engines (`force_engines`), run between InteractionLoop and NewtonIntegrator: a force
+    added with O.forces.addF after the integrator is reset before it acts, so a mechanism that
+    adds forces of its own (capillary bridges) must sit there.
 Adding a mechanism is one module plus config: nothing else in the scripts changes.
 
 Why a per-interaction updater: `Ip2_FrictMat_FrictMat_MindlinPhys` takes `en`, `es` and
@@ -39,7 +42,10 @@ def available():
 
 
 def _load_all():
-    for mod in ("hertz_mindlin", "jkr_adhesion", "rolling_constant_torque", "compaction_bonds"):
+    for mod in ("hertz_mindlin", "jkr_adhesion", "rolling_constant_torque", "compaction_bonds",
+                # candidate mechanisms of the mismatch diagnosis (docs/mechanisms.md)
+                "capillary_bridges", "consolidation_adhesion", "hold_relaxation",
+                "particle_shape", "agglomerates"):
         importlib.import_module(f"{__name__}.{mod}")
 
 
@@ -66,6 +72,17 @@ class Mechanism:
 
     def engines(self) -> list:
         return []
+
+    def force_engines(self) -> list:
+        """Engines placed between InteractionLoop and NewtonIntegrator."""
+        return []
+
+    def setting(self, key, default=None):
+        """A float setting; a missing one without default is an error naming the mechanism."""
+        v = self.settings.get(key, default)
+        if v is None:
+            raise ValueError(f"{self.name}: setting {key!r} missing")
+        return float(v)
 
 
 class ContactModel:
@@ -107,14 +124,25 @@ class ContactModel:
 
     def match_maker(self, field, transform=float):
         """MatchMaker keyed by material id for one pair field. Unmatched pairs never occur
-        (pairs were checked up front), so algo='val' just avoids YADE's abort on 'avg'."""
+        (pairs were checked up front), so algo='val' just avoids YADE's abort on 'avg'.
+        Aliases (another YADE material standing for a named one, e.g. the CohFrictMat of
+        agglomerate members) get their name's values."""
         from yade import MatchMaker
+        ids_of = {}
+        for mid, name in self.material_names.items():
+            ids_of.setdefault(name, []).append(mid)
         matches = []
         for key, values in self.pairs.items():
             a, b = key.split("-")
-            if a in self.material_ids and b in self.material_ids:
-                matches.append((self.material_ids[a], self.material_ids[b], transform(values[field])))
+            for ia in ids_of.get(a, ()):
+                for ib in ids_of.get(b, ()):
+                    matches.append((ia, ib, transform(values[field])))
         return MatchMaker(matches=matches, algo="val", val=float("nan"))
+
+    def alias_material(self, name, material_id):
+        """Let YADE material `material_id` stand for the named material `name` (same pairs).
+        Call before the engines are built: the Ip2 MatchMakers are made from these ids."""
+        self.material_names[int(material_id)] = name
 
     def engines(self, bodies_to_watch):
         """Extra engines: each mechanism's, then the shared per-interaction updater."""
@@ -125,6 +153,12 @@ class ContactModel:
                for m in self.mechanisms):
             self.updater = PairUpdater(self, bodies_to_watch)
             out.append(self.updater.engine())
+        return out
+
+    def force_engines(self):
+        out = []
+        for m in self.mechanisms:
+            out.extend(m.force_engines())
         return out
 
     def bodies_needing_update(self, bodies):
