@@ -33,6 +33,70 @@ $defs:
       low: {type: number}
       high: {type: number}
 
+  # Candidate mechanisms of the mismatch diagnosis (docs/mechanisms.md): off unless listed in
+  # contact.mechanisms. Values are at lab scale (particle_scale 1, real stiffness): the venv
+  # scales them to a profile (demcal.sim.scaling.mechanism_entry). `x-range` is the documented
+  # range a diagnosis may explore; the schema's limits are only what is physically possible.
+  mechanism_capillary_bridges:
+    type: object
+    additionalProperties: false
+    properties:
+      name: {const: capillary_bridges}
+      law: {enum: [willett, rabinovich], default: willett, description: "bridge force: Willett et al. 2000 or Rabinovich et al. 2005"}
+      moisture_content: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.06, x-range: [0.05, 0.07], description: "wet-basis mass fraction of water"}
+      mobile_liquid_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.05, x-range: [0.01, 0.3], description: "share of the water free to form bridges (the rest is absorbed)"}
+      bridges_per_particle: {$ref: "#/$defs/positive", default: 6.0, x-range: [4, 8], description: "bridges the free water of one particle is spread over"}
+      bridge_volume: {anyOf: [{$ref: "#/$defs/positive"}, {type: "null"}], default: null, description: "m3 per bridge; null = from the moisture"}
+      surface_tension: {$ref: "#/$defs/positive", default: 0.072, x-range: [0.05, 0.073], description: "N/m (water 0.072)"}
+      contact_angle_deg: {type: number, minimum: 0, exclusiveMaximum: 90, default: 40.0, x-range: [0, 70], description: "deg, liquid on the solid"}
+      formation_period: {type: integer, minimum: 1, default: 10, description: "steps between scans for new contacts (a bridge forms at most this late)"}
+  mechanism_consolidation_adhesion:
+    type: object
+    additionalProperties: false
+    required: [name]
+    properties:
+      name: {const: consolidation_adhesion}
+      growth: {$ref: "#/$defs/nonneg", default: 20.0, x-range: [0, 200], description: "N/m: extra pull-off per metre of the largest past overlap"}
+      cap: {$ref: "#/$defs/positive", default: 0.01, x-range: [0.001, 0.05], description: "N: the extra pull-off saturates here"}
+      period: {type: integer, minimum: 1, default: 1, description: "steps between updates"}
+  mechanism_hold_relaxation:
+    type: object
+    additionalProperties: false
+    properties:
+      name: {const: hold_relaxation}
+      alpha: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.3, x-range: [0, 0.6], description: "relaxed share of the normal stiffness"}
+      tau: {$ref: "#/$defs/positive", default: 10.0, x-range: [1, 60], description: "s, relaxation time (lab time)"}
+      start_time: {$ref: "#/$defs/nonneg", default: 0.0, description: "s simulated: contacts relax from the later of their birth and this"}
+      period: {type: integer, minimum: 1, default: 10, description: "steps between updates"}
+  mechanism_particle_shape:
+    type: object
+    additionalProperties: false
+    properties:
+      name: {const: particle_shape}
+      aspect_ratio:
+        description: "length/width per particle material (>= 1; RHB's template is 2.4); materials not listed keep their shape"
+        type: object
+        default: {}
+        x-range: [1.0, 3.0]
+        additionalProperties: {type: number, minimum: 1}
+  mechanism_agglomerates:
+    type: object
+    additionalProperties: false
+    properties:
+      name: {const: agglomerates}
+      lump_size: {type: integer, minimum: 2, default: 4, x-range: [2, 10], description: "spheres per lump"}
+      lump_fraction: {type: number, minimum: 0, maximum: 1, default: 0.1, x-range: [0, 0.4], description: "share of the lumping materials' particles in lumps"}
+      bond_strength: {$ref: "#/$defs/positive", default: 0.01, x-range: [0.001, 0.1], description: "N, tensile strength of an intra-lump bond"}
+      shear_ratio: {$ref: "#/$defs/nonneg", default: 1.0, description: "shear strength / tensile strength"}
+      bond_overlap: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.001, description: "overlap of lump members at construction, x their radii"}
+      materials: {anyOf: [{type: array, items: {type: string}}, {type: "null"}], default: null, description: "materials that lump; null = every particle material"}
+  mechanism_compaction_bonds:
+    type: object
+    additionalProperties: false
+    properties:
+      name: {const: compaction_bonds}
+      strength_scale: {$ref: "#/$defs/positive", default: 1.0, x-range: [0.25, 4.0], description: "multiplies the bending_test.bonds strength rule (mat test only)"}
+
   repose_profile:
     type: object
     additionalProperties: false
@@ -166,11 +230,21 @@ properties:
         minItems: 1
         items:
           anyOf:
-            - enum: [hertz_mindlin, jkr_adhesion, rolling_constant_torque]
+            - enum: &mechanism_names [hertz_mindlin, jkr_adhesion, rolling_constant_torque,
+                                      capillary_bridges, consolidation_adhesion, compaction_bonds,
+                                      hold_relaxation, particle_shape, agglomerates]
             - type: object
               required: [name]
               properties:
-                name: {enum: [hertz_mindlin, jkr_adhesion, rolling_constant_torque]}
+                name: {enum: *mechanism_names}
+              # the candidates' settings: checked (and defaults filled) only for their own name
+              allOf:
+                - {if: {properties: {name: {const: capillary_bridges}}}, then: {$ref: "#/$defs/mechanism_capillary_bridges"}}
+                - {if: {properties: {name: {const: consolidation_adhesion}}}, then: {$ref: "#/$defs/mechanism_consolidation_adhesion"}}
+                - {if: {properties: {name: {const: hold_relaxation}}}, then: {$ref: "#/$defs/mechanism_hold_relaxation"}}
+                - {if: {properties: {name: {const: particle_shape}}}, then: {$ref: "#/$defs/mechanism_particle_shape"}}
+                - {if: {properties: {name: {const: agglomerates}}}, then: {$ref: "#/$defs/mechanism_agglomerates"}}
+                - {if: {properties: {name: {const: compaction_bonds}}}, then: {$ref: "#/$defs/mechanism_compaction_bonds"}}
       default_pair: {type: string}
       pair_update_period: {type: integer, minimum: 1, default: 10}
       pairs:

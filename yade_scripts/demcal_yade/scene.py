@@ -18,7 +18,12 @@ def prepare(params):
             fields.update(_REGISTRY[name].pair_fields)
     check_pairs(params["pairs"], particle_mats, walls, fields)
     ids = create_materials(params["materials"])
-    return ids, ContactModel(params, ids, wall_materials=walls)
+    model = ContactModel(params, ids, wall_materials=walls)
+    shape = model.mechanism("particle_shape")
+    if shape is not None:
+        # reshape the templates before any script builds its packing from params["particles"]
+        params["particles"] = shape.shaped_particles(params["particles"])
+    return ids, model
 
 
 def set_time_step(safety):

@@ -114,6 +114,13 @@ def run_defaults(definition: str) -> dict:
     return {k: v["x-run-default"] for k, v in props.items() if "x-run-default" in v}
 
 
+def schema_defaults(definition: str) -> dict:
+    """The `default` of every property of the schema's `$defs/<definition>` (e.g. a candidate
+    mechanism's settings, filled in for an entry listed by name only)."""
+    props = _schema()["$defs"].get(definition, {}).get("properties", {})
+    return {k: copy.deepcopy(v["default"]) for k, v in props.items() if "default" in v}
+
+
 def profile_settings(cfg: dict, name: str) -> dict:
     try:
         return copy.deepcopy(cfg["profiles"][name])

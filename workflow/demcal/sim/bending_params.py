@@ -62,8 +62,15 @@ def bending_params(cfg: dict, profile: str, seed: int, levels: dict | None = Non
     for name, m in out["bonded_materials"].items():
         if name not in out["wall_materials"]:
             m["young_modulus"] *= k / kb
-    out["contact_model"]["mechanisms"].append({
-        "name": "compaction_bonds", "bond_factor": float(bonds["bond_factor"]),
+    # compaction_bonds listed in contact.mechanisms is the diagnosis candidate: its own knob
+    # (strength_scale) joins the one entry the mat test builds from bending_test.bonds
+    mechs = out["contact_model"]["mechanisms"]
+    listed = [m for m in mechs if m["name"] == "compaction_bonds"]
+    mechs[:] = [m for m in mechs if m["name"] != "compaction_bonds"]
+    strength_scale = float(listed[0].get("strength_scale", 1.0)) if listed else 1.0
+    mechs.append({
+        "name": "compaction_bonds", "strength_scale": strength_scale,
+        "bond_factor": float(bonds["bond_factor"]),
         "force_factor": float(bonds["force_factor"]), "shear_ratio": float(bonds["shear_ratio"]),
         "plastic_fraction": float(bonds["plastic_fraction"]),
         "elastic_overlap_scale": kb / k, "force_scale": p_lab / p_sim})

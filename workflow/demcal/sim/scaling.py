@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import copy
 
-from demcal.config import profile_settings, run_defaults
+from demcal.config import profile_settings, run_defaults, schema_defaults
 from demcal.errors import UserError
 
 PAIR_FIELDS = ("restitution", "static_friction", "rolling_friction", "surface_energy")
@@ -71,6 +71,30 @@ def surface_energy_stiffness_factor(prof: dict, k: float) -> float:
                     "use keep_pull_off or keep_separation_work")
 
 
+def mechanism_entry(entry, s: float, k: float) -> dict:
+    """One contact.mechanisms entry as the YADE side reads it: a mapping with the schema's
+    defaults of a candidate mechanism filled in and its lab-scale values brought to the profile
+    (particle_scale s, stiffness_reduction k), by the rules of docs/mechanisms.md:
+      forces that must keep their ratio to the weight (Bond number, as the JKR pull-off does)
+      scale as s^3: surface tension x s^2 (bridge force ~ gamma R), bond strength and the
+      consolidation cap x s^3; an overlap at a given force grows as s^(5/3) k^(2/3) (Hertz), so
+      the consolidation growth (N/m) is x s^(4/3) k^(-2/3); a given bridge volume x s^3."""
+    entry = {"name": entry} if isinstance(entry, str) else copy.deepcopy(dict(entry))
+    name = entry["name"]
+    for key, value in schema_defaults(f"mechanism_{name}").items():
+        entry.setdefault(key, value)
+    if name == "capillary_bridges":
+        entry["surface_tension"] = float(entry["surface_tension"]) * s * s
+        if entry.get("bridge_volume") is not None:
+            entry["bridge_volume"] = float(entry["bridge_volume"]) * s ** 3
+    elif name == "consolidation_adhesion":
+        entry["growth"] = float(entry["growth"]) * s ** (4.0 / 3.0) * k ** (-2.0 / 3.0)
+        entry["cap"] = float(entry["cap"]) * s ** 3
+    elif name == "agglomerates":
+        entry["bond_strength"] = float(entry["bond_strength"]) * s ** 3
+    return entry
+
+
 def scaled_model(cfg, prof: dict, profile: str, seed, levels):
     """What every test shares: materials, pairs at the factor levels, particles, contact model,
     mix, scaled by the resolved profile `prof`."""
@@ -107,7 +131,7 @@ def scaled_model(cfg, prof: dict, profile: str, seed, levels):
                    + (1 - mb["poisson_ratio"] ** 2) / mb["young_modulus"])
     mechanisms = []
     for entry in contact["mechanisms"]:
-        entry = {"name": entry} if isinstance(entry, str) else dict(entry)
+        entry = mechanism_entry(entry, s, k)
         if entry["name"] == "rolling_constant_torque":
             entry.setdefault("reference_radius", r_ref)
             entry.setdefault("reference_effective_modulus", e_eff)

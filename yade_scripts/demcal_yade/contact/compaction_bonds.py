@@ -16,6 +16,9 @@ given by a documented rule:
                    force is brought back to lab scale before it sets a strength. The strengths are
                    therefore lab-scale forces whatever the profile.
   bond_factor, force_factor, shear_ratio   from config (`bending_test.bonds`)
+  strength_scale   the mismatch diagnosis' knob: listed in `contact.mechanisms` as
+                   {name: compaction_bonds, strength_scale: x}, it multiplies F_n,max and F_s,max
+                   (default 1)
 
 How it fits the contact layer: during filling, compression and hold the mat follows the
 calibrated Hertz-Mindlin + JKR + rolling model; this mechanism adds nothing there (no Ip2/Law2
@@ -56,7 +59,9 @@ class CompactionBonds(Mechanism):
         """(F_n,max, F_s,max) in N of a bond of `pair` with effective radius r_eff (m) whose
         contact carried f_hold (N, simulated) at the end of the hold."""
         gamma = float(self.model.pairs[pair]["surface_energy"])
-        fn = self._f("bond_factor") * (pull_off_force(gamma, r_eff)
+        # strength_scale: the diagnosis candidate's own strength knob (docs/mechanisms.md),
+        # a multiplier on the rule so that 1 is the calibrated mat
+        fn = self._f("strength_scale", 1.0) * self._f("bond_factor") * (pull_off_force(gamma, r_eff)
                                        + self._f("force_factor") * max(f_hold, 0.0)
                                        * self._f("force_scale", 1.0))
         return fn, self._f("shear_ratio") * fn
