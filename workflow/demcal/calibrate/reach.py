@@ -6,8 +6,10 @@ response over the response-surface box with every other factor at its baseline: 
 surface factor contributes b_i c over its range c in the screen's coded units (extrapolated where
 the box is wider than the screen's range), the others b_i c(baseline). The target is called
 unreachable when it lies outside both that predicted range and the range the screening runs
-themselves gave, widened by a noise margin of t(0.975, df) x the runs' residual SD (Lenth's
-pseudo standard error x sqrt(N) for a saturated screen). A first-order model sees no curvature
+themselves gave, each widened by its own noise margin: t(0.975, df) x the standard error of the
+model's prediction at the box's extreme corner (sigma sqrt((1 + sum c_i^2) / N) for orthogonal
++-1 columns) for the model's range, t(0.975, df) x sigma for a single run's. sigma is the runs'
+residual SD (Lenth's pseudo standard error x sqrt(N) for a saturated screen). A first-order model sees no curvature
 or interaction, so the check only stops a study whose target is far outside what the screen saw;
 `screening.check_target: false` runs the design anyway.
 """
@@ -55,26 +57,33 @@ def screen_reach(cfg, runs: pd.DataFrame, pb_factors: pd.DataFrame, rs_names, ta
     pf = pb_factors.set_index("factor")
     ranges = cfg["response_surface"].get("ranges") or {}
     lo = hi = sc.mean
+    leverage = 1.0  # 1 + sum of squared coded positions at the extreme corner: var(prediction) / (sigma^2 / N)
     for n in names:
         low, high = float(pf.loc[n, "low"]), float(pf.loc[n, "high"])
         if n in rs_names:
             r = ranges.get(n, cfg["factors"][n])
-            ends = [b[n] * _coded(r["low"], low, high), b[n] * _coded(r["high"], low, high)]
+            c = [_coded(r["low"], low, high), _coded(r["high"], low, high)]
+            ends = [b[n] * c[0], b[n] * c[1]]
             lo, hi = lo + min(ends), hi + max(ends)
+            leverage += max(c[0] ** 2, c[1] ** 2)
         else:
-            shift = b[n] * _coded(baseline_value(cfg, n), low, high)
-            lo, hi = lo + shift, hi + shift
+            c = _coded(baseline_value(cfg, n), low, high)
+            lo, hi = lo + b[n] * c, hi + b[n] * c
+            leverage += c ** 2
     y = runs[response].astype(float)
     if sc.residual_df > 0:
         sd, df = math.sqrt(sc.residual_ss / sc.residual_df), sc.residual_df
     else:
         sd, df = screening.lenth_pse(b.to_numpy()) * math.sqrt(sc.n_runs), len(names) / 3.0
-    margin = float(stats.t.ppf(0.975, df) * sd)
-    low_end, high_end = min(lo, float(y.min())) - margin, max(hi, float(y.max())) + margin
+    t = float(stats.t.ppf(0.975, df))
+    model_margin, run_margin = t * sd * math.sqrt(leverage / sc.n_runs), t * sd
+    low_end = min(lo - model_margin, float(y.min()) - run_margin)
+    high_end = max(hi + model_margin, float(y.max()) + run_margin)
     reachable = low_end <= target <= high_end
     out.update({"checked": True, "reachable": bool(reachable),
                 "observed_deg": [float(y.min()), float(y.max())], "model_deg": [float(lo), float(hi)],
-                "noise_margin_deg": margin, "reach_deg": [float(low_end), float(high_end)],
+                "noise_margin_deg": {"model": model_margin, "run": run_margin},
+                "reach_deg": [float(low_end), float(high_end)],
                 "unscreened_response_surface_factors": [n for n in rs_names if n not in names]})
     out["reason"] = ("the target lies inside what the screen reached" if reachable else
                      unreachable_message(out, cfg, profile))
@@ -88,7 +97,8 @@ def unreachable_message(r: dict, cfg, profile: str) -> str:
     return (f"target {r['target_deg']:g} deg lies {side} everything the screen reached: its runs gave "
             f"{r['observed_deg'][0]:.1f}-{r['observed_deg'][1]:.1f} deg and its first-order model "
             f"{r['model_deg'][0]:.1f}-{r['model_deg'][1]:.1f} deg over the response-surface box "
-            f"({', '.join(r['response_surface_factors'])}), +- {r['noise_margin_deg']:.1f} deg of noise. "
+            f"({', '.join(r['response_surface_factors'])}); with noise it reaches at most "
+            f"{r['reach_deg'][0]:.1f}-{r['reach_deg'][1]:.1f} deg. "
             f"The box cannot calibrate to it at profile '{profile}'"
             + (f", whose settings limit the pile: {'; '.join(limits)}" if limits else "")
             + ". Widen the ranges (factors, response_surface.ranges) towards the target, or change the profile "
