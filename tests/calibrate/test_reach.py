@@ -3,6 +3,8 @@
 names the range, the box and the profile settings that limit it."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -44,8 +46,9 @@ def test_a_target_far_above_the_screen_stops_with_the_reason():
 def test_a_target_inside_passes_and_below_is_caught_too():
     cfg, runs, factors = sand_screen(flat_sand)
     assert screen_reach(cfg, runs, factors, ["X2", "X3", "X5"], 6.0, RESPONSE, "tiny")["reachable"]
-    low = screen_reach(cfg, runs, factors, ["X2", "X3", "X5"], 0.5, RESPONSE, "tiny")
-    assert not low["reachable"] and "lies below" in low["reason"]
+    cfg, steep, factors = sand_screen(lambda row: 25 + 1.5 * row["X2"] + 1.2 * row["X3"])
+    low = screen_reach(cfg, steep, factors, ["X2", "X3", "X5"], 5.0, RESPONSE, "tiny")
+    assert not low["reachable"] and "lies below" in low["reason"] and "at least" in low["reason"]
 
 
 def test_the_box_not_the_screen_range_decides():
@@ -75,3 +78,16 @@ def test_the_paper_screen_reaches_its_target():
     cfg = load_config(CONFIG_DIR / "config.yaml")
     r = screen_reach(cfg, runs, f, cfg["response_surface"]["factors"], 37.36, RESPONSE, "tiny")
     assert r["checked"] and r["reachable"]
+
+
+def test_the_first_sand_screen_stops():
+    """The 8 screening runs YADE gave for the sand example as first shipped (lift 100x the lab's
+    speed; run 2026-12-15 by tests/workflow/test_unreachable_target.py, kept in tests/calibrate/data):
+    0.6-11.5 deg, one residual df. Lenth's sigma, not the one-df residual, bounds the reach."""
+    from tests.workflow.test_unreachable_target import first_sand_config
+    data = Path(__file__).parent / "data"
+    runs = pd.read_csv(data / "first_sand_pb_runs.csv")
+    factors = pd.read_csv(data / "first_sand_pb_factors.csv", keep_default_na=False)
+    r = screen_reach(first_sand_config(), runs, factors, ["X2", "X3", "X5"], 33.0, RESPONSE, "tiny")
+    assert r["sigma_from"] == "lenth" and not r["reachable"] and r["reach_deg"][1] < 30
+    assert "lift_speed_factor 100" in r["reason"]

@@ -9,7 +9,9 @@ unreachable when it lies outside both that predicted range and the range the scr
 themselves gave, each widened by its own noise margin: t(0.975, df) x the standard error of the
 model's prediction at the box's extreme corner (sigma sqrt((1 + sum c_i^2) / N) for orthogonal
 +-1 columns) for the model's range, t(0.975, df) x sigma for a single run's. sigma is the runs'
-residual SD (Lenth's pseudo standard error x sqrt(N) for a saturated screen). A first-order model sees no curvature
+residual SD when the dummy columns leave at least 3 df, else Lenth's (1989) pseudo standard error
+of the effects x sqrt(N) on m/3 df (a PB-8 on 6 factors has 1 residual df, and t(0.975, 1) = 12.7
+would let the margin swallow any target). A first-order model sees no curvature
 or interaction, so the check only stops a study whose target is far outside what the screen saw;
 `screening.check_target: false` runs the design anyway.
 """
@@ -22,12 +24,15 @@ from scipy import stats
 
 from demcal.stats import screening
 
+# fewer residual df than this and the dummy columns' SD is too uncertain to bound anything
+MIN_RESIDUAL_DF = 3
+
 # profile knobs that limit what a repose test can show, and what they do
 LIMITING_KNOBS = {
-    "lift_speed_factor": "x the lab's lift speed (a fast lift makes the column collapse flat)",
-    "geometry_scale": "x the cylinder and fill (with few particle diameters there is no heap to measure)",
-    "stiffness_reduction": "softer particles than the material (changes the angle by tens of degrees)",
-    "particle_scale": "x the particle size",
+    "lift_speed_factor": "times the lab's lift speed: a fast lift makes the column collapse flat",
+    "geometry_scale": "times the cylinder and fill: with few particle diameters there is no heap to measure",
+    "stiffness_reduction": "times softer particles than the material: moves the angle by tens of degrees",
+    "particle_scale": "times the particle size",
 }
 
 
@@ -71,10 +76,10 @@ def screen_reach(cfg, runs: pd.DataFrame, pb_factors: pd.DataFrame, rs_names, ta
             lo, hi = lo + b[n] * c, hi + b[n] * c
             leverage += c ** 2
     y = runs[response].astype(float)
-    if sc.residual_df > 0:
-        sd, df = math.sqrt(sc.residual_ss / sc.residual_df), sc.residual_df
-    else:
-        sd, df = screening.lenth_pse(b.to_numpy()) * math.sqrt(sc.n_runs), len(names) / 3.0
+    if sc.residual_df >= MIN_RESIDUAL_DF:
+        sd, df, source = math.sqrt(sc.residual_ss / sc.residual_df), sc.residual_df, "residual"
+    else:  # 1-2 dummy columns say almost nothing about sigma (t(0.975, 1) = 12.7): Lenth's PSE instead
+        sd, df, source = screening.lenth_pse(b.to_numpy()) * math.sqrt(sc.n_runs), len(names) / 3.0, "lenth"
     t = float(stats.t.ppf(0.975, df))
     model_margin, run_margin = t * sd * math.sqrt(leverage / sc.n_runs), t * sd
     low_end = min(lo - model_margin, float(y.min()) - run_margin)
@@ -83,6 +88,7 @@ def screen_reach(cfg, runs: pd.DataFrame, pb_factors: pd.DataFrame, rs_names, ta
     out.update({"checked": True, "reachable": bool(reachable),
                 "observed_deg": [float(y.min()), float(y.max())], "model_deg": [float(lo), float(hi)],
                 "noise_margin_deg": {"model": model_margin, "run": run_margin},
+                "sigma_deg": sd, "sigma_from": source, "sigma_df": df,
                 "reach_deg": [float(low_end), float(high_end)],
                 "unscreened_response_surface_factors": [n for n in rs_names if n not in names]})
     out["reason"] = ("the target lies inside what the screen reached" if reachable else
@@ -97,9 +103,9 @@ def unreachable_message(r: dict, cfg, profile: str) -> str:
     return (f"target {r['target_deg']:g} deg lies {side} everything the screen reached: its runs gave "
             f"{r['observed_deg'][0]:.1f}-{r['observed_deg'][1]:.1f} deg and its first-order model "
             f"{r['model_deg'][0]:.1f}-{r['model_deg'][1]:.1f} deg over the response-surface box "
-            f"({', '.join(r['response_surface_factors'])}); with noise it reaches at most "
-            f"{r['reach_deg'][0]:.1f}-{r['reach_deg'][1]:.1f} deg. "
-            f"The box cannot calibrate to it at profile '{profile}'"
+            f"({', '.join(r['response_surface_factors'])}); with noise it reaches "
+            + (f"at most {r['reach_deg'][1]:.1f} deg. " if side == "above" else f"at least {r['reach_deg'][0]:.1f} deg. ")
+            + f"The box cannot calibrate to it at profile '{profile}'"
             + (f", whose settings limit the pile: {'; '.join(limits)}" if limits else "")
             + ". Widen the ranges (factors, response_surface.ranges) towards the target, or change the profile "
               f"(profiles.{profile}); screening.check_target: false runs the design anyway")
