@@ -77,10 +77,11 @@ optimisation:
   target_deg: 33.0               # replace with your measured angle of repose
   measured_repeats: 5
 
-# a dry pile scatters little from seed to seed, so a +-1 deg interval needs few seeds
+# the verification seeds spread by 2.0 deg (3 seeds, 2026-12-15): +-1 deg would need ~36 seeds at
+# ~150 s each, +-2 deg ~9
 calibration:
   refine: true
-  tolerance_deg: 1.0
+  tolerance_deg: 2.0
   max_runs: 40
   first_seeds: 4
   max_seeds: 24
