@@ -93,11 +93,6 @@ def analyse_screening(runs: pd.DataFrame, factors: list[str], response: str) -> 
                            method=method, mean=float(y.mean()), n_runs=n)
 
 
-def _rss(X: np.ndarray, y: np.ndarray) -> float:
-    beta = np.linalg.lstsq(X, y, rcond=None)[0]
-    return float(((y - X @ beta) ** 2).sum())
-
-
 def _analyse_blocked(runs: pd.DataFrame, factors: list[str], response: str) -> ScreeningResult:
     """Main effects with the seed replicates as blocks (module docstring, last point)."""
     blocks = rsm.block_matrix(runs)
@@ -111,7 +106,7 @@ def _analyse_blocked(runs: pd.DataFrame, factors: list[str], response: str) -> S
     rss = float(fit.ssr)
     ms_res = rss / df_res
     Xa = X.to_numpy()
-    ss = np.array([_rss(np.delete(Xa, 1 + nb + j, axis=1), y) - rss for j in range(k)])
+    ss = np.array([rsm._rss(np.delete(Xa, 1 + nb + j, axis=1), y) - rss for j in range(k)])
     F = ss / ms_res
     coef = fit.params[factors].to_numpy()
     table = pd.DataFrame({"factor": factors, "effect": coef, "full_effect": 2 * coef, "sum_sq": ss, "df": 1,
@@ -120,11 +115,11 @@ def _analyse_blocked(runs: pd.DataFrame, factors: list[str], response: str) -> S
     table.loc[order, "significance_order"] = np.arange(1, k + 1)
     table["significance_order"] = table["significance_order"].astype(int)
     sst = float(((y - y.mean()) ** 2).sum())
-    ss_block = sst - _rss(Xa[:, : 1 + nb], y)
+    ss_block = sst - rsm._rss(Xa[:, : 1 + nb], y)
     # pure error: each point's replicates about their mean, after the blocks (saturated model)
     keys = runs[factors].astype(int).astype(str).agg("|".join, axis=1).to_numpy()
     saturated = np.column_stack([pd.get_dummies(keys, dtype=float).to_numpy(), blocks.to_numpy()])
-    ss_pe = _rss(saturated, y)
+    ss_pe = rsm._rss(saturated, y)
     df_pe = int(n - np.linalg.matrix_rank(saturated))
     ss_lof, df_lof = rss - ss_pe, df_res - df_pe
     lof_F = (ss_lof / df_lof) / (ss_pe / df_pe) if df_lof > 0 and df_pe > 0 and ss_pe > 0 else None
