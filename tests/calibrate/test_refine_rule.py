@@ -121,3 +121,31 @@ def test_same_rounds_same_decision(n_first):
     rule.first_seeds = n_first
     rounds = [Round(0.0, [27.0, 29.0, 28.0, 30.0, 26.5, 28.5, 27.5, 29.5][:n_first])]
     assert rule.decide(rounds) == rule.decide(list(rounds))
+
+
+def _angles(mean, sd, n, rng):
+    """n angles with exactly this mean and sample sd."""
+    z = rng.normal(size=n)
+    z = (z - z.mean()) / z.std(ddof=1)
+    return list(mean + sd * z)
+
+
+def test_a_close_round_a_few_seeds_short_moves_instead_of_creeping():
+    """The default study's rounds 2-5 (2026-12-15): 70 seeds, mean 1.1 deg low, the pooled spread
+    asking 2 more seeds per round. Two more seeds cannot bring 1.1 + 1.4 deg inside 2 deg: move."""
+    rng = np.random.default_rng(4)
+    rule = RefinementRule(start=np.zeros(3), direction=[1.0, 0.0, 0.0], model_slope=10.0, target=TARGET,
+                          tolerance=2.0, max_runs=300, max_seeds=250)
+    sd = 6.0
+    need = rule.seeds_needed(sd)
+    last = Round(0.0, _angles(TARGET - 1.1, sd, need - 2, rng))
+    dec = rule.decide([last])
+    assert dec.position > 0.0 and dec.n_seeds >= need, dec  # moved up, measured with the seeds it needs
+    # a close round far short of its seeds still stays and adds them
+    early = Round(0.0, _angles(TARGET - 1.1, sd, 8, rng))
+    dec = rule.decide([early])
+    assert dec.position == 0.0 and dec.n_seeds == need, dec
+    # and a round a few seeds short that the 2 seeds can bring inside (0.59 + 1.42 > 2 >= 0.59 + 1.40) stays
+    near = Round(0.0, _angles(TARGET - 0.59, sd, need - 2, rng))
+    dec = rule.decide([near])
+    assert dec.position == 0.0 and dec.n_seeds == need, dec

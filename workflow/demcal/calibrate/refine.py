@@ -17,7 +17,7 @@ the angles; the same rounds always give the same decision.
   target) is never left.
 * When the last mean is already close (within `close_share` of the tolerance) the setting stays and seeds
   are added, as many as the pooled seed-to-seed spread says the interval needs to fit inside the
-  band. While searching, a move is measured with `first_seeds` seeds only, read through the paired
+  band; a round only `creep_seeds` short moves instead when those seeds could not bring it inside. While searching, a move is measured with `first_seeds` seeds only, read through the paired
   difference to the best-measured round; once a round had the seeds the interval needs, a
   correction is measured with that many (it lands close, and its own interval decides).
 * It stops with **not_calibrated** when: the seeds the interval needs exceed what the budget leaves
@@ -90,6 +90,8 @@ class RefinementRule:
     close_share: float = 0.75        # a mean this share of the tolerance off is close: add seeds, don't move
     min_noise_df: int = 9            # the spread must rest on this many degrees of freedom before
                                      # "noise too large" is said (4 seeds estimate it poorly)
+    creep_seeds: int = 4             # a close round short of its seeds by no more than this moves
+                                     # instead, unless the extra seeds could make it pass
 
     def __post_init__(self):
         self.start = np.asarray(self.start, dtype=float)
@@ -194,7 +196,7 @@ class RefinementRule:
         need = min(max(self.seeds_needed(sd), self.first_seeds), self.max_seeds)
         budget_left = self.max_runs - used
         offset = self.steering_mean(rounds) - self.target
-        if abs(offset) <= self.close_share * self.tolerance and last.n < need:  # close: stay, add seeds
+        if self._add_seeds_here(offset, last.n, need, sd):  # close: stay, add seeds
             extra = need - last.n
             if extra > budget_left:
                 return self._out_of_budget(last, used, extra, budget_left, sd, need)
@@ -227,12 +229,24 @@ class RefinementRule:
         # measured round steers); once a round had the seeds the interval needs, a correction is
         # measured with as many: it lands close, and its own interval decides
         most = max(r.n for r in rounds)
-        n_next = self.first_seeds if most < need else max(need, most)  # the same seeds as the best round
+        # (a best round within creep_seeds of its need counts as having them)
+        n_next = self.first_seeds if most < need - self.creep_seeds else max(need, most)  # the best round's seeds
         if n_next > budget_left:
             return self._out_of_budget(last, used, n_next, budget_left, sd, need)
         return Decision(SIMULATE, s_new, n_next,
                         f"mean {last.mean:.2f} deg (steering {offset + self.target:.2f}) is {offset:+.2f} off; "
                         f"slope {slope:.2f} deg per unit: move to s = {s_new:+.3f}")
+
+    def _add_seeds_here(self, offset: float, n: int, need: int, sd: float) -> bool:
+        """Stay and add seeds when the estimate is close and the round is short of the seeds its
+        interval needs. A round only a few seeds short (the pooled spread drifted) stays only if
+        the expected interval at `need` seeds could pass with this mean: otherwise the mean has to
+        move, and a few more seeds per round would only creep (the default study's rounds 2-5)."""
+        if abs(offset) > self.close_share * self.tolerance or n >= need:
+            return False
+        if need - n > self.creep_seeds:
+            return True
+        return abs(offset) + t95(need) * sd / math.sqrt(need) <= self.tolerance
 
     def _within_bracket(self, rounds: list[Round], s_new: float) -> float:
         """Keep s_new between the nearest settings measured significantly below and above target."""
