@@ -5,13 +5,18 @@
 PARAMS.json holds every parameter, resolved to SI units and scaled for the fidelity profile by the
 venv (`demcal.sim.bending_params`); nothing is defaulted here. Phases:
   1. fill     particles generated without overlaps in a loose column inside the rectangular mould
-              (floor, four side walls, all steel), settled by gravity for `settle_time`
+              (floor, four side walls, all steel), settled by gravity for `settle_time`; with the
+              mechanism `agglomerates` a share of the free spheres is replaced by bonded lumps,
+              which stay lumps (CohFrict bonds) through press and hold; the bonded scene of phase
+              4 bonds every contact anew (compaction_bonds), lump members included
   2. press    the ram (a steel plane) descends at `ram_speed` until its force reaches `max_force`
               (the lab pressure on the simulated mould area, see bending_params.py); phase "compress"
   3. hold     the ram stands still for `hold_time` (simulated), as the lab machine holds "at preset
-              displacement of the ram". The lab holds 60 s; the contact model
-              has no creep or viscous relaxation, so a held packing only comes to rest: the short
-              simulated hold stands for the whole lab hold (the force it loses is in compression.csv)
+              displacement of the ram". The lab holds `lab_hold_time` (60 s); the calibrated
+              contact model has no creep, so a held packing only comes to rest: the short
+              simulated hold stands for the whole lab hold (the force it loses is in compression.csv).
+              With the mechanism `hold_relaxation` listed, its clock runs on lab time during the
+              hold only (lab_hold_time / hold_time lab s per simulated s; stopped before and after)
   4. bond     the contact forces of the end of the hold set each bond's strength (contact mechanism
               `compaction_bonds`); the scene is rebuilt at the same positions with the bonded law,
               lifted above the support pins of the bending rig, and held for `unload_rest_time`
@@ -42,7 +47,8 @@ from demcal_yade.scene import prepare, set_time_step  # noqa: E402
 from demcal_yade.engines import standard_engines  # noqa: E402
 from demcal_yade.loop import run_until  # noqa: E402
 from demcal_yade.packing import Species, Particle, species_counts, fill_box_to_volume  # noqa: E402
-from demcal_yade.bodies import add_particles, extents  # noqa: E402
+from demcal_yade.bodies import add_particles, extents, split_lumps  # noqa: E402
+from demcal_yade.contact.agglomerates import lumped_counts, bond_lumps  # noqa: E402
 from demcal_yade.watchdog import Watchdog  # noqa: E402
 from demcal_yade.recorder import Recorder  # noqa: E402
 from demcal_yade.clusters import clusters  # noqa: E402
@@ -61,7 +67,8 @@ def read_parameters(params):
         settled_solid_fraction=float(bp["settled_solid_fraction"]),
         wall_material=bp["wall_material"],
         max_force=float(bp["max_force"]), ram_speed=float(bp["ram_speed"]),
-        hold_time=float(bp["hold_time"]), unload_speed=float(bp["unload_speed"]),
+        hold_time=float(bp["hold_time"]), lab_hold_time=float(bp["lab_hold_time"]),
+        unload_speed=float(bp["unload_speed"]),
         # the bonded scene and the bending rig
         bonded_materials=params["bonded_materials"],
         wall_materials=params["wall_materials"],
@@ -156,11 +163,15 @@ def fill(params, p, ids, model, log):
     mix = params["mix"]
     counts = species_counts(species, solid, mix["volume_ratio"], mix["basis"],
                             mix.get("packing_fraction"))
-    particles, column_top = fill_box_to_volume(p.seed, species, counts, p.lx / 2, p.ly / 2, 0.0,
+    lumps = model.mechanism("agglomerates")
+    species, fill_counts = lumped_counts(lumps, params, species, counts)
+    particles, column_top = fill_box_to_volume(p.seed, species, fill_counts, p.lx / 2, p.ly / 2, 0.0,
                                                p.generation_solid_fraction)
-    rig = Rig(p, log, particles, add_particles(particles, ids, p.clump_discretization))
+    # lump members are free spheres in YADE: one particle each for the rig (clusters, rebuild)
+    rig = Rig(p, log, *split_lumps(particles, add_particles(particles, ids, p.clump_discretization, lumps)))
     rig.column_top = column_top
-    log(f"generated {len(rig.pids)} particles {counts} in a {p.lx * 1e3:.0f} x {p.ly * 1e3:.0f} mm mould, "
+    rig.lumps = lumps
+    log(f"generated {len(particles)} particles {fill_counts} in a {p.lx * 1e3:.0f} x {p.ly * 1e3:.0f} mm mould, "
         f"{column_top * 1e3:.1f} mm loose column")
     rig.mould(0, 1.05 * column_top, ids[p.wall_material])
     watch = model.bodies_needing_update(O.bodies) + [rig.floor, rig.ram] + rig.sides
@@ -171,6 +182,7 @@ def fill(params, p, ids, model, log):
     radii = [O.bodies[i].shape.radius for i in rig.all_spheres]
     rig.d_mean = 2 * sum(radii) / len(radii)
     wd.calibrate(rig.d_mean)
+    bond_lumps(lumps, log)
     log(f"dt = {dt:.3e} s ({p.dt_safety} x P-wave), {len(rig.all_spheres)} spheres")
     rig.result.update({"n_particles": len(rig.pids), "n_spheres": len(rig.all_spheres), "counts": counts,
                        "dt_s": dt})
@@ -195,12 +207,21 @@ def press(rig, p):
     rig.result.update({"compression_time_s": t_comp, "target_compression_force_N": p.max_force})
 
 
-def hold(rig, p):
+def hold(rig, p, relax=None):
     """3. The ram position is held; returns the sphere-sphere normal forces at the end (they set
-    the bond strengths)."""
+    the bond strengths). `relax`: the hold_relaxation mechanism, whose clock runs on lab time
+    during the hold only, so the relaxation at its end is the law's at the lab's hold time."""
     from yade import O
     rig.stage = "hold"
+    t_hold = O.time
+    if relax is not None:
+        relax.run_clock(p.lab_hold_time / p.hold_time)
     rig.advance("hold", lambda: False, p.hold_time)
+    if relax is not None:
+        relax.freeze_clock()
+        rig.result["hold_relaxation"] = {**relaxation_facts(relax, p), "hold_start_time_s": t_hold}
+    if rig.lumps is not None:   # the compaction scene, with its lumps, ends here
+        rig.result["agglomerates"] = rig.lumps.summary()
     hold_forces = contact_normal_forces(rig.all_spheres)
     f_end_hold = rig.ram_force()
     rig.z_hold_end = rig.ram_z()
@@ -211,6 +232,15 @@ def hold(rig, p):
     rig.result.update({"ram_force_end_of_hold_N": f_end_hold, "thickness_under_load_m": rig.thickness_hold,
                        "steps_compaction": O.iter, "simulated_time_compaction_s": O.time})
     return hold_forces
+
+
+def relaxation_facts(relax, p):
+    """What the hold_relaxation mechanism did over the hold (result.json)."""
+    return {"alpha": relax.alpha, "tau_lab_s": relax.tau, "lab_hold_time_s": p.lab_hold_time,
+            "simulated_hold_time_s": p.hold_time, "clock_scale": p.lab_hold_time / p.hold_time,
+            "clock_at_hold_end_s": relax.lab0,
+            # a contact loaded through the whole hold keeps this share of its force
+            "predicted_force_ratio": 1.0 - relax.relaxed_share(p.lab_hold_time)}
 
 
 def rebuild_bonded(rig, p, bonds_mech):
@@ -396,9 +426,12 @@ def run(params, outdir, log):
     if bonds_mech is None:
         raise ValueError("contact_model.mechanisms must list 'compaction_bonds' for the mat")
 
+    relax = model.mechanism("hold_relaxation")
+    if relax is not None:
+        relax.freeze_clock()       # no relaxation while the mat settles and is pressed
     rig = fill(params, p, ids, model, log)
     press(rig, p)
-    hold_forces = hold(rig, p)
+    hold_forces = hold(rig, p, relax)
     bond(rig, p, bonds_mech, hold_forces)
     unload(rig, p)
     eject(rig, p)

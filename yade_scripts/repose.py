@@ -5,6 +5,7 @@
 PARAMS.json holds every parameter, already resolved to SI units and scaled for the fidelity
 profile by the venv (`demcal.sim.repose_params`); nothing is defaulted here. Phases:
   1. fill: particles generated without overlaps in a loose column inside the steel cylinder
+     (with the mechanism `agglomerates`: a share of the free spheres replaced by bonded lumps)
   2. settle: gravity packs them until the kinetic-energy ratio falls below the rest threshold
   3. lift: the cylinder rises at the lift speed until its lower rim clears the pile
   4. rest: run until the pile is at rest (kinetic-energy criterion), capped in simulated time
@@ -28,6 +29,7 @@ from demcal_yade.loop import run_until  # noqa: E402
 from demcal_yade.packing import Species, species_counts, fill_cylinder_to_volume  # noqa: E402
 from demcal_yade.bodies import add_particles, sphere_rows, dynamic_bodies, PARTICLE_COLUMNS  # noqa: E402
 from demcal_yade.watchdog import Watchdog  # noqa: E402
+from demcal_yade.contact.agglomerates import lumped_counts, bond_lumps  # noqa: E402
 
 
 def build_cylinder(radius, height, segments, material_id):
@@ -52,14 +54,16 @@ def run(params, outdir, log):
     mix = params["mix"]
     counts = species_counts(species, solid, mix["volume_ratio"], mix["basis"],
                             mix.get("packing_fraction"))
-    particles, column_top = fill_cylinder_to_volume(int(params["seed"]), species, counts, radius, 0.0,
+    lumps = model.mechanism("agglomerates")
+    species, fill_counts = lumped_counts(lumps, params, species, counts)
+    particles, column_top = fill_cylinder_to_volume(int(params["seed"]), species, fill_counts, radius, 0.0,
                                                     float(num["generation_solid_fraction"]))
-    log(f"generated {len(particles)} particles {counts} in a {column_top * 1e3:.1f} mm column")
+    log(f"generated {len(particles)} particles {fill_counts} in a {column_top * 1e3:.1f} mm column")
     wall_id = ids[rp["wall_material"]]
     floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=wall_id))
     cyl_height = max(float(rp["cylinder_height"]), 1.05 * column_top)
     cylinder = build_cylinder(radius, cyl_height, rp["cylinder_segments"], wall_id)
-    add_particles(particles, ids, num["clump_discretization"])
+    add_particles(particles, ids, num["clump_discretization"], lumps)
     watch = model.bodies_needing_update(O.bodies) + [floor] + list(cylinder)
     wd = Watchdog(g, domain_radius=float(num["domain_radius_factor"]) * radius,
                   domain_top=3 * column_top, blowup_factor=float(num["blowup_factor"]),
@@ -70,6 +74,7 @@ def run(params, outdir, log):
     spheres = [b for b in O.bodies if b is not None and type(b.shape).__name__ == "Sphere"]
     d_mean = 2 * sum(b.shape.radius for b in spheres) / len(spheres)
     wd.calibrate(d_mean)
+    bond_lumps(lumps, log)
     # at rest: at most rest_moving_fraction of the particles move faster than
     # rest_speed_fraction x sqrt(g d), the speed of a fall through a fraction of a diameter
     v_rest = float(num["rest_speed_fraction"]) * math.sqrt(g * d_mean)
@@ -105,6 +110,7 @@ def run(params, outdir, log):
     # 2. settle
     t_settle = phase("settle", at_rest,
                      float(num["settle_max_time"]), min_time=float(num["settle_min_time"]))
+    lumps_settled = lumps.summary() if lumps is not None else None   # what the pour left of them
     if "benchmark_steps" in num:   # benchmarks/repose_throughput.py: time engine variants here
         from demcal_yade.throughput import measure
         from demcal_yade.timed_state import write_timed_state
@@ -134,7 +140,7 @@ def run(params, outdir, log):
     t_rest = phase("rest", at_rest, float(num["rest_max_time"]),
                    min_time=float(num["rest_min_time"]))
 
-    rows = sphere_rows(names)
+    rows = sphere_rows(model.material_names)   # lump twins are named as their material
     write_csv_atomic(os.path.join(outdir, "particles.csv"), PARTICLE_COLUMNS, rows)
     pile_top = max(r[3] + r[4] for r in rows)
     write_json_atomic(os.path.join(outdir, "result.json"), {
@@ -145,6 +151,9 @@ def run(params, outdir, log):
         "final_kinetic_ratio": wd.kinetic_ratio(), "pile_height_m": pile_top,
         "final_moving_fraction": wd.moving_fraction(v_rest), "rest_speed_m_s": v_rest,
         "wall_time_s": time.time() - t_wall,
+        **({"agglomerates": {**lumps.summary(), "fill_counts": fill_counts,
+                             "bonds_intact_after_settle": lumps_settled["bonds_intact"]}}
+           if lumps is not None else {}),
     })
     log(f"done: {O.iter} steps, {O.time:.3f} s simulated, {time.time() - t_wall:.1f} s wall")
 

@@ -112,3 +112,59 @@ def test_union_volume_matches_the_grid_volume_of_the_packing():
     t = ps.stretched_template(rhb, 3.0)
     assert ps.union_volume(t[:, 0], t[:, 3]) == pytest.approx(ps.union_volume(rhb[:, 0], rhb[:, 3]), rel=1e-9)
     assert ps.aspect_ratio(t[:, 0], t[:, 3]) == pytest.approx(3.0, rel=1e-9)
+
+
+# --- the mechanisms in the real tests' scenes, their pure-Python side ---------------------------
+def _mix_species():
+    from demcal_yade.packing import Species
+    husk = np.array([[-3e-3, 0, 0, 1.8e-3], [-1e-3, 0, 0, 2e-3], [1e-3, 0, 0, 2e-3], [3e-3, 0, 0, 1.8e-3]])
+    return [Species("RHB", "clump", template=husk), Species("RRS", "sphere", 2e-3, 3e-3)]
+
+
+def _agglomerates(**settings):
+    from demcal_yade.contact.agglomerates import Agglomerates
+    entry = mechanism_entry({"name": "agglomerates", **settings}, 1.0, 1.0)
+    return Agglomerates(model=None, settings=entry)
+
+
+def test_lumps_replace_their_share_of_free_spheres_at_the_same_solid_volume():
+    from demcal_yade.packing import fill_cylinder_to_volume
+    from demcal_yade.contact.agglomerates import touching_pairs
+    species, counts = _mix_species(), {"RHB": 45, "RRS": 411}
+    lumps = _agglomerates()                         # schema defaults: lumps of 4, 10 %
+    sp, fill_counts = lumps.lumped_fill(species, counts)
+    assert fill_counts == {"RHB": 45, "RRS": 411 - 4 * 10, "RRS@lump": 10}   # round(0.1 x 411 / 4)
+    lump_sp = next(s for s in sp if s.kind == "lump")
+    rrs = next(s for s in sp if s.material == "RRS" and s.kind == "sphere")
+    assert lump_sp.mean_solid_volume() == pytest.approx(4 * rrs.mean_solid_volume())
+    placed, _ = fill_cylinder_to_volume(1, sp, fill_counts, 0.021, 0.0, 0.3)
+    lumped = [p for p in placed if p.is_lump]
+    assert len(lumped) == 10 and all(len(p.spheres) == 4 for p in lumped)
+    for p in lumped:                                # each lump one bonded cluster
+        assert len(touching_pairs(p.spheres)) >= 3
+        assert np.all((p.spheres[:, 3] >= 2e-3) & (p.spheres[:, 3] <= 3e-3))
+    # lumps overlap no other particle (the fill's rule holds for them too)
+    others = np.vstack([p.spheres for p in placed if not p.is_lump])
+    for p in lumped:
+        for x, y, z, r in p.spheres:
+            gap = np.linalg.norm(others[:, :3] - (x, y, z), axis=1) - others[:, 3] - r
+            assert gap.min() >= 0
+
+
+def test_lumps_of_a_clump_material_are_refused():
+    with pytest.raises(ValueError, match="only sphere materials lump"):
+        _agglomerates(materials=["RHB"]).lumped_fill(_mix_species(), {"RHB": 45, "RRS": 411})
+
+
+def test_hold_relaxation_clock_runs_on_lab_time_during_the_hold_only():
+    from demcal_yade.contact.hold_relaxation import HoldRelaxation
+    relax = HoldRelaxation(model=None, settings=mechanism_entry("hold_relaxation", 1.0, 1.0))
+    assert relax.clock(0.3) == pytest.approx(0.3)   # default: simulated time (the probes)
+    relax._restart_clock(0.0, now=0.0)              # frozen through settle and press
+    assert relax.clock(0.2) == 0.0
+    relax._restart_clock(60.0 / 0.05, now=0.2)      # the 0.05 s hold stands for the lab's 60 s
+    assert relax.clock(0.225) == pytest.approx(30.0)
+    assert relax.clock(0.25) == pytest.approx(60.0)
+    relax._restart_clock(0.0, now=0.25)             # after the hold: no further relaxation
+    assert relax.clock(1.0) == pytest.approx(60.0)
+    assert relax.relaxed_share(60.0) == pytest.approx(0.3 * (1 - math.exp(-6.0)))

@@ -2,21 +2,39 @@
 import math
 
 
-def add_particles(particles, material_ids, discretization):
-    """Append spheres/clumps. `discretization` makes YADE integrate clump mass and inertia on a
-    grid, so overlapping members are not counted twice (appendClumped sums them otherwise).
-    Returns, per particle, the list of its sphere body ids (in creation order)."""
+def add_particles(particles, material_ids, discretization, lumps=None):
+    """Append spheres/clumps/lumps. `discretization` makes YADE integrate clump mass and inertia
+    on a grid, so overlapping members are not counted twice (appendClumped sums them otherwise).
+    Lumps go to `lumps` (the agglomerates mechanism: twin material, bonds); without it their
+    members are plain free spheres. Returns, per particle, its sphere body ids (creation order)."""
     from yade import O, utils
     ids = []
     for p in particles:
+        if p.is_lump and lumps is not None:
+            ids.append(lumps.append_lump(p.spheres, p.material))
+            continue
         mat = material_ids[p.material]
         spheres = [utils.sphere(tuple(map(float, s[:3])), float(s[3]), material=mat) for s in p.spheres]
         if p.is_clump:
             _, members = O.bodies.appendClumped(spheres, discretization=int(discretization))
             ids.append(list(members))
         else:
-            ids.append([O.bodies.append(spheres[0])])
+            ids.append([O.bodies.append(s) for s in spheres])
     return ids
+
+
+def split_lumps(particles, ids):
+    """Lump members as particles of their own (free spheres in YADE): (particles, ids)."""
+    from .packing import Particle
+    out_p, out_i = [], []
+    for p, sids in zip(particles, ids):
+        if p.is_lump:
+            out_p += [Particle(p.material, p.spheres[k:k + 1]) for k in range(len(sids))]
+            out_i += [[i] for i in sids]
+        else:
+            out_p.append(p)
+            out_i.append(sids)
+    return out_p, out_i
 
 
 def sphere_rows(material_names):

@@ -19,15 +19,30 @@ class Particle:
     material: str
     spheres: np.ndarray          # (n, 4): x, y, z, r in the world frame
     is_clump: bool = False
+    is_lump: bool = False        # spheres of an agglomerate (free bodies, bonded in YADE)
 
 
 @dataclass
 class Species:
     material: str
-    kind: str                    # "sphere" or "clump"
-    radius_min: float = 0.0      # spheres: radius drawn uniformly from [min, max]
+    kind: str                    # "sphere", "clump" or "lump" (agglomerate of `lump_size` spheres)
+    radius_min: float = 0.0      # spheres and lump members: radius drawn uniformly from [min, max]
     radius_max: float = 0.0
     template: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))  # clumps: x, y, z, r
+    lump_size: int = 0
+    lump_overlap: float = 0.0    # lump members' overlap at construction, x their radii
+
+    @property
+    def key(self):
+        """Its entry in a counts dict: the material, or MATERIAL@lump for its lumps."""
+        return f"{self.material}@lump" if self.kind == "lump" else self.material
+
+    def as_lumps(self, size, overlap):
+        """The species of lumps of `size` spheres of this (sphere) species."""
+        if self.kind != "sphere":
+            raise ValueError(f"agglomerates: {self.material} is a clump; only sphere materials lump")
+        return Species(self.material, "lump", self.radius_min, self.radius_max,
+                       lump_size=int(size), lump_overlap=float(overlap))
 
     @classmethod
     def from_params(cls, material, p):
@@ -36,14 +51,21 @@ class Species:
         return cls(material, "clump", template=np.asarray(p["spheres"], dtype=float))
 
     def mean_solid_volume(self):
-        if self.kind == "sphere":
+        if self.kind in ("sphere", "lump"):
             a, b = self.radius_min, self.radius_max
-            return math.pi / 3 * (b ** 4 - a ** 4) / (b - a) if b > a else 4 / 3 * math.pi * a ** 3
+            v = math.pi / 3 * (b ** 4 - a ** 4) / (b - a) if b > a else 4 / 3 * math.pi * a ** 3
+            # a lump: its members' volumes (their construction overlaps, ~1e-3 r, neglected)
+            return v * self.lump_size if self.kind == "lump" else v
         return clump_volume(self.template)
+
+    def max_sphere_radius(self):
+        return self.radius_max if self.kind != "clump" else float(self.template[:, 3].max())
 
     def max_extent(self):
         if self.kind == "sphere":
             return self.radius_max
+        if self.kind == "lump":       # a bound (a straight chain): only orders the fill
+            return self.radius_max * (2 * self.lump_size - 1)
         t = self.template
         return float(np.max(np.linalg.norm(t[:, :3], axis=1) + t[:, 3]))
 
@@ -53,6 +75,10 @@ class Species:
             r = rng.uniform(self.radius_min, self.radius_max) if self.radius_max > self.radius_min \
                 else self.radius_min
             return np.array([[0.0, 0.0, 0.0, r]])
+        if self.kind == "lump":       # a fresh random cluster each time: no orientation needed
+            from .contact.agglomerates import lump_template
+            radii = rng.uniform(self.radius_min, self.radius_max, size=self.lump_size)
+            return lump_template(radii, rng, self.lump_overlap)[0]
         rot = random_rotation(rng)
         out = self.template.copy()
         out[:, :3] = out[:, :3] @ rot.T
@@ -134,11 +160,10 @@ def _fill(rng, species, counts, random_centre, inside, region, max_attempts):
     permutation breaks ties evenly), each at a uniformly random position and orientation,
     redrawn until it lies inside the region and overlaps nothing placed. `random_centre(rng)`
     draws a position, `inside(world)` checks every member sphere (rows x, y, z, r)."""
-    order = [s for s in species for _ in range(counts[s.material])]
+    order = [s for s in species for _ in range(counts[s.key])]
     order = [order[i] for i in rng.permutation(len(order))]
     order.sort(key=lambda s: -s.max_extent())
-    r_max_sphere = max(float(s.radius_max if s.kind == "sphere" else s.template[:, 3].max())
-                       for s in species)
+    r_max_sphere = max(s.max_sphere_radius() for s in species)
     grid = _Grid(2 * r_max_sphere)
     placed = []
     for n, sp in enumerate(order):
@@ -148,7 +173,8 @@ def _fill(rng, species, counts, random_centre, inside, region, max_attempts):
             world[:, :3] += random_centre(rng)
             if inside(world) and not grid.overlaps(world):
                 grid.add(world)
-                placed.append(Particle(sp.material, world, is_clump=sp.kind == "clump"))
+                placed.append(Particle(sp.material, world, is_clump=sp.kind == "clump",
+                                       is_lump=sp.kind == "lump"))
                 break
         else:
             raise ValueError(f"packing: could not place particle {n + 1} of {len(order)} "
@@ -176,7 +202,7 @@ def fill_cylinder(rng, species, counts, radius, z_min, z_max, max_attempts=2000)
 def fill_cylinder_to_volume(seed, species, counts, radius, z_min, solid_fraction=0.3, max_tries=8):
     """fill_cylinder into a column whose height holds the particles at `solid_fraction`; on
     failure the column is made 15 % taller and filled again from the same seed (deterministic)."""
-    solid = sum(counts[s.material] * s.mean_solid_volume() for s in species)
+    solid = sum(counts[s.key] * s.mean_solid_volume() for s in species)
     phi = solid_fraction
     for _ in range(max_tries):
         height = solid / (math.pi * radius ** 2 * phi)
@@ -208,7 +234,7 @@ def fill_box_to_volume(seed, species, counts, half_x, half_y, z_min, solid_fract
     """fill_box into a column whose height holds the particles at `solid_fraction`; on failure
     the column is made 15 % taller and filled again from the same seed (deterministic).
     Returns (particles, column top)."""
-    solid = sum(counts[s.material] * s.mean_solid_volume() for s in species)
+    solid = sum(counts[s.key] * s.mean_solid_volume() for s in species)
     phi = solid_fraction
     for _ in range(max_tries):
         height = solid / (4 * half_x * half_y * phi)

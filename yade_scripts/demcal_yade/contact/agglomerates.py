@@ -48,9 +48,15 @@ def lump_template(radii, rng, overlap=1e-3, max_tries=2000):
             raise RuntimeError("agglomerates: could not place a lump member")
     pos = np.array(pos)
     pos -= pos.mean(axis=0)
-    pairs = [(a, b) for a in range(len(radii)) for b in range(a + 1, len(radii))
-             if np.linalg.norm(pos[a] - pos[b]) < radii[a] + radii[b]]
-    return np.column_stack([pos, radii]), pairs
+    spheres = np.column_stack([pos, radii])
+    return spheres, touching_pairs(spheres)
+
+
+def touching_pairs(spheres):
+    """Member pairs (i, j) of a lump (rows x, y, z, r) that overlap: the pairs that are bonded."""
+    s = np.asarray(spheres, dtype=float)
+    return [(a, b) for a in range(len(s)) for b in range(a + 1, len(s))
+            if np.linalg.norm(s[a, :3] - s[b, :3]) < s[a, 3] + s[b, 3]]
 
 
 def lump_count(n_particles, lump_size, lump_fraction):
@@ -75,11 +81,34 @@ class Agglomerates(Mechanism):
         self.lumps = []             # body ids per lump
         self.cohesive_ip2 = None
 
-    def create_twin_materials(self, materials):
+    def lumping_materials(self, particles):
+        """The materials that lump: `materials`, or every sphere-shaped particle material (a lump
+        is made of spheres; a clump material listed explicitly is an error, see as_lumps)."""
+        return self.settings.get("materials") or sorted(m for m, p in particles.items()
+                                                        if p["shape"] == "sphere")
+
+    def lumped_fill(self, species, counts):
+        """The fill's species and counts with lumps: of each lumping material, lump_count lumps
+        of `lump_size` spheres replace as many free spheres, their members drawn from the same
+        radius range (the same solid volume, in expectation). Returns (species, counts) keyed by
+        Species.key (MATERIAL@lump for the lumps)."""
+        names = set(self.settings.get("materials") or [s.material for s in species if s.kind == "sphere"])
+        out_species, out_counts = list(species), {s.key: counts[s.key] for s in species}
+        for sp in species:
+            if sp.material not in names:
+                continue
+            lumps = sp.as_lumps(self.size, self.overlap)
+            n = lump_count(counts[sp.material], self.size, self.fraction)
+            out_counts[sp.material] -= n * self.size
+            out_counts[lumps.key] = n
+            out_species.append(lumps)
+        return out_species, out_counts
+
+    def create_twin_materials(self, materials, names=None):
         """One CohFrictMat per lumping material; call before the engines are built."""
         from yade import O, CohFrictMat
-        names = self.settings.get("materials") or [m for m in materials
-                                                   if m not in self.model.params["wall_materials"]]
+        names = names or self.settings.get("materials") or [
+            m for m in materials if m not in self.model.params["wall_materials"]]
         mu = float(self.model.pairs[self.model.default_pair]["static_friction"])
         for name in names:
             m = materials[name]
@@ -94,13 +123,28 @@ class Agglomerates(Mechanism):
 
     def add_lump(self, centre, radii, material, rng):
         """Append one lump's spheres at `centre`; returns their body ids."""
+        template, _ = lump_template(radii, rng, self.overlap)
+        world = template.copy()
+        world[:, :3] += np.asarray(centre, dtype=float)
+        return self.append_lump(world, material)
+
+    def append_lump(self, spheres, material):
+        """Append a lump placed by the packing (rows x, y, z, r in the world frame) as spheres of
+        the material's twin; its overlapping member pairs are bonded by bond(). Its body ids."""
         from yade import O, utils
-        template, pairs = lump_template(radii, rng, self.overlap)
-        ids = [O.bodies.append(utils.sphere(tuple(map(float, np.asarray(centre) + s[:3])), float(s[3]),
-                                            material=self.twin_ids[material])) for s in template]
+        ids = [O.bodies.append(utils.sphere(tuple(map(float, s[:3])), float(s[3]),
+                                            material=self.twin_ids[material])) for s in spheres]
         self.lumps.append(ids)
-        self.bond_pairs += [(ids[a], ids[b]) for a, b in pairs]
+        self.bond_pairs += [(ids[a], ids[b]) for a, b in touching_pairs(spheres)]
         return ids
+
+    def summary(self):
+        """Lumps and bonds now (result.json)."""
+        intact = len(self.intact_bonds())
+        return {"lumps_built": len(self.lumps), "lump_size": self.size,
+                "lump_members": sum(len(ids) for ids in self.lumps),
+                "bonds": len(self.bond_pairs), "bonds_intact": intact,
+                "bonds_broken": len(self.bond_pairs) - intact, "bond_strength_N": self.strength}
 
     def install_functors(self, engines):
         """Add the bond Ip2/Law2 to the scene's InteractionLoop and switch spheres to ScGeom6D."""
@@ -150,3 +194,24 @@ class Agglomerates(Mechanism):
             if i.isReal and type(i.phys).__name__ == "CohFrictPhys" and not i.phys.cohesionBroken:
                 alive.append((a, b))
         return alive
+
+
+def lumped_counts(lumps, params, species, counts):
+    """A script's fill with the mechanism (None: unchanged): twin materials made, species and
+    counts with the lumps (Agglomerates.lumped_fill). Call before the engines are built."""
+    if lumps is None:
+        return species, counts
+    lumps.create_twin_materials(params["materials"], lumps.lumping_materials(params["particles"]))
+    return lumps.lumped_fill(species, counts)
+
+
+def bond_lumps(lumps, log):
+    """After the engines and dt are set: one step makes the lumps' member contacts, bond() turns
+    them into bonds (None: nothing to do)."""
+    if lumps is None:
+        return
+    from yade import O
+    lumps.install_functors(O.engines)
+    O.step()
+    n = lumps.bond()
+    log(f"agglomerates: {len(lumps.lumps)} lumps of {lumps.size}, {n} bonds of {lumps.strength:.3g} N")

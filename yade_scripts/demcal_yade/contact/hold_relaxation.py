@@ -13,8 +13,12 @@ properties of plant and animal materials); compacted powders' relaxation at cons
 often fitted with Peleg & Moreyra's (1979, Powder Technol. 23, 277) normalised form instead, which
 has the same start and plateau.
 
-t counts from the later of the contact's formation and `start_time` (simulated s; set it to the
-hold's start to relax only during the hold). Why kno: none of YADE 2023.02a's laws relaxes the
+t is the mechanism's clock since the contact formed. By default the clock is simulated time
+from `start_time` on (the probes). A script whose simulated phase stands for a longer lab phase
+(the bending test's 0.05 s hold for the lab's 60 s) runs the clock on lab time: `freeze_clock()`
+stops it (no relaxation), `run_clock(scale)` lets it advance `scale` lab seconds per simulated
+second (scale = lab hold / simulated hold), so the state at the end of the simulated hold is the
+law at the lab's hold time; tau and alpha are lab values either way. Why kno: none of YADE 2023.02a's laws relaxes the
 normal force at constant displacement (Mindlin's betan, ViscElMat, FrictViscoMat hold it
 constant); scaling kno does, and unloads without pulling back (decaying through adhesionForce
 instead pulls back on unloading). The Hertz form of the force is kept (F = kno delta^1.5), so a
@@ -38,7 +42,30 @@ class HoldRelaxation(Mechanism):
         self.period = int(settings.get("period", 10))
         if not 0.0 <= self.alpha < 1.0 or self.tau <= 0.0:
             raise ValueError("hold_relaxation: need 0 <= alpha < 1 and tau > 0")
-        self.state = {}    # (id1, id2) -> [iterMadeReal, kno0, t_start]
+        self.state = {}    # (id1, id2) -> [iterMadeReal, kno0, clock at birth]
+        # clock(t) = lab0 + scale * max(t - origin, 0); origin None: simulated time from start_time
+        self.origin, self.lab0, self.scale = None, 0.0, 1.0
+
+    def clock(self, t):
+        """The relaxation clock (s) at simulated time t."""
+        origin = self.start_time if self.origin is None else self.origin
+        return self.lab0 + self.scale * max(t - origin, 0.0)
+
+    def _restart_clock(self, scale, now):
+        """From simulated time `now` on the clock advances `scale` s per simulated s."""
+        self.lab0, self.origin, self.scale = self.clock(now), now, float(scale)
+
+    def freeze_clock(self):
+        """From now on the clock stands still: contacts keep the relaxation they have, new ones
+        stay unrelaxed."""
+        from yade import O
+        self._restart_clock(0.0, O.time)
+
+    def run_clock(self, scale):
+        """From now on the clock advances `scale` s per simulated s (lab time)."""
+        from yade import O
+        self.step()                # contacts present now are taken at the clock's current value
+        self._restart_clock(scale, O.time)
 
     def relaxed_share(self, t):
         """1 - kno/kno0 after a time t under load."""
@@ -53,7 +80,7 @@ class HoldRelaxation(Mechanism):
 
     def step(self):
         from yade import O
-        now = O.time
+        now = self.clock(O.time)
         state, seen = self.state, {}
         for i in O.interactions:
             if not i.isReal:
@@ -61,7 +88,10 @@ class HoldRelaxation(Mechanism):
             key = (i.id1, i.id2)
             s = state.get(key)
             if s is None or s[0] != i.iterMadeReal:     # a new contact starts unrelaxed
-                s = [i.iterMadeReal, i.phys.kno, max(now, self.start_time)]
-            i.phys.kno = s[1] * (1.0 - self.relaxed_share(now - s[2]))
+                # kno0 None: not a Hertz contact (an agglomerate's CohFrict bond), left alone
+                s = [i.iterMadeReal, getattr(i.phys, "kno", None), now]
             seen[key] = s
+            if s[1] is None:
+                continue
+            i.phys.kno = s[1] * (1.0 - self.relaxed_share(now - s[2]))
         self.state = seen
