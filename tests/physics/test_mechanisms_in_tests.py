@@ -23,7 +23,8 @@ pytestmark = [pytest.mark.yade, requires_yade]
 
 PROFILE, SEED = "tiny", 1
 # the measured decay may miss the law's prediction by this much (absolute): the ram holds
-# position, but the packing moves a little while its contacts soften (measured: 0.6 points)
+# position, but the packing moves a little while its contacts soften (measured at seeds 1, 2:
+# 1.0-1.1 points below the law)
 DECAY_TOLERANCE = 0.02
 
 

@@ -65,7 +65,7 @@ $defs:
     properties:
       name: {const: hold_relaxation}
       alpha: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.3, x-range: [0, 0.6], description: "relaxed share of the normal stiffness"}
-      tau: {$ref: "#/$defs/positive", default: 10.0, x-range: [1, 60], description: "s, relaxation time (lab time)"}
+      tau: {$ref: "#/$defs/positive", default: 10.0, x-range: [1, 60], description: "s, relaxation time (lab time; the mat test runs the clock on lab time during its hold)"}
       start_time: {$ref: "#/$defs/nonneg", default: 0.0, description: "s simulated: contacts relax from the later of their birth and this"}
       period: {type: integer, minimum: 1, default: 10, description: "steps between updates"}
   mechanism_particle_shape:
@@ -89,7 +89,7 @@ $defs:
       bond_strength: {$ref: "#/$defs/positive", default: 0.01, x-range: [0.001, 0.1], description: "N, tensile strength of an intra-lump bond"}
       shear_ratio: {$ref: "#/$defs/nonneg", default: 1.0, description: "shear strength / tensile strength"}
       bond_overlap: {type: number, exclusiveMinimum: 0, maximum: 0.05, default: 0.001, description: "overlap of lump members at construction, x their radii"}
-      materials: {anyOf: [{type: array, items: {type: string}}, {type: "null"}], default: null, description: "materials that lump; null = every particle material"}
+      materials: {anyOf: [{type: array, items: {type: string}}, {type: "null"}], default: null, description: "materials that lump (sphere materials only); null = every sphere particle material"}
   mechanism_compaction_bonds:
     type: object
     additionalProperties: false
