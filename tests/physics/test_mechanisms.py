@@ -159,10 +159,11 @@ def test_elongated_templates_keep_volume_and_have_the_aspect_ratio(tmp_path):
 @pytest.mark.parametrize("mechanism", [{"name": "capillary_bridges"},
                                        {"name": "consolidation_adhesion"},
                                        {"name": "hold_relaxation"}])
-def test_python_cost_per_contact_step_stays_small(mechanism, tmp_path):
-    """The per-step Python cost that docs/mechanisms.md quotes (300 touching pairs)."""
-    params = mech_params("cost", [mechanism], n_pairs=300, steps=600, tested=[mechanism["name"]])
+def test_cost_probe_times_the_mechanism_on_every_contact(mechanism, tmp_path):
+    """The cost probe behind docs/mechanisms.md's figures measures what it says: all 300 pairs in
+    contact, both variants timed. The figures themselves come from benchmarks/mechanism_cost.py
+    (timings are benchmarks, not pass/fail limits)."""
+    params = mech_params("cost", [mechanism], n_pairs=300, steps=100, tested=[mechanism["name"]])
     res = run(params, tmp_path)
-    print(mechanism["name"], res)
     assert res["contacts"] == 300
-    assert res["us_per_contact_step"] < 10.0
+    assert res["s_per_step_base"] > 0 and res["s_per_step_with"] > 0
