@@ -16,6 +16,7 @@ SUBCOMMANDS = {
     "reanalyze": ("demcal.stats.reanalyze_cli", "analyse PB / BBD runs you already have (no simulation)"),
     "repose": ("demcal.sim.repose_cli", "one cylinder-lifting angle-of-repose run in YADE"),
     "bending": ("demcal.sim.bending_cli", "compress a substrate mat and break it in 3-point bending"),
+    "locate": ("demcal.diagnose.locate_cli", "compare simulated runs with recordings: where the misfit exceeds noise"),
 }
 
 

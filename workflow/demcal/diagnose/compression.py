@@ -32,7 +32,8 @@ def _unloading(c):
     # show a second time as a softer unloading: positive, the fraction of it lost per metre
     _, d, f = _phase(c, "unload")
     band = (f >= LOW * f[0]) & (f <= HIGH * f[0])
-    return -slope(d[band], f[band] / f[0])
+    # d falls and f falls as the ram retracts: df/dd > 0 is already the positive fraction per metre
+    return slope(d[band], f[band] / f[0])
 
 
 def _decay(c):

@@ -1,0 +1,92 @@
+"""The segments of every test the recordings hold, from the recordings and the simulated runs.
+
+pile photos      -> pile_segments (toe, flanks, crest, curvature, roughness, overhangs)
+pile angle       -> one scalar segment (the angle the calibration targets)
+compression curves, bending curves -> compression_segments, bending_segments
+bending strength -> one scalar segment, unless bending curves are recorded (their 'peak' segment is
+                    the same quantity; testing it twice would only weaken the correction)
+Recorded scalars without a simulated counterpart are listed in `skipped`, never silently dropped.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from demcal.diagnose.bending import bending_segments
+from demcal.diagnose.compression import compression_segments
+from demcal.diagnose.locate import scalar_segment
+from demcal.diagnose.pile import pile_segments
+from demcal.diagnose.segments import Segment
+from demcal.diagnose.simulated import BendingRun, ReposeRun
+from demcal.errors import UserError
+from demcal.recordings.load import Recordings
+
+
+@dataclass
+class Built:
+    segments: list[Segment] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)  # recorded things not compared, and why
+
+
+def needs(rec: Recordings) -> set[str]:
+    """The simulated run kinds the recordings call for."""
+    out = set()
+    if rec.photos or rec.angle_deg is not None:
+        out.add("repose")
+    if rec.compression_curves or rec.bending_curves or rec.bending_strength_Pa is not None:
+        out.add("bending")
+    return out
+
+
+def check_runs(rec: Recordings, n_repose: int, n_bending: int) -> None:
+    """A test compared needs >= 2 simulated runs of its kind (the seed noise); a test with no run
+    at all is left out (and said so), but nothing compared at all is an error."""
+    given = {"repose": n_repose, "bending": n_bending}
+    for kind in needs(rec):
+        if given[kind] == 1:
+            raise UserError(f"1 simulated {kind} run given; the seed noise needs at least 2 "
+                            f"(add {kind} run folders to --runs, or simulate with --config/--seeds)")
+    if not any(given[k] for k in needs(rec)):
+        want = " and ".join(sorted(needs(rec))) or "none"
+        raise UserError(f"{rec.folder}: no simulated run of the kind these recordings need ({want}); "
+                        f"given {n_repose} repose and {n_bending} bending run(s)")
+
+
+def build_segments(rec: Recordings, repose: list[ReposeRun], bending: list[BendingRun]) -> Built:
+    check_runs(rec, len(repose), len(bending))
+    out = Built()
+    if repose:
+        out.segments += _pile(rec, repose)
+    elif "repose" in needs(rec):
+        out.skipped.append("pile: no simulated repose run given")
+    if bending:
+        built = _bending(rec, bending)
+        out.segments += built.segments
+        out.skipped += built.skipped
+    elif "bending" in needs(rec):
+        out.skipped.append("compression/bending: no simulated bending run given")
+    out.skipped += [f"scalars.{k}: no simulated counterpart in the run results yet" for k in rec.scalars]
+    return out
+
+
+def _pile(rec: Recordings, repose: list[ReposeRun]) -> list[Segment]:
+    out = []
+    if rec.photos:
+        out += pile_segments([r.profile for r in repose], [p.profile for p in rec.photos])
+    if rec.angle_deg is not None:
+        out.append(scalar_segment("pile", "repose angle", "angle of repose (cylinder lifting)", "deg",
+                                  [r.angle_deg for r in repose], rec.angle_deg))
+    return out
+
+
+def _bending(rec: Recordings, bending: list[BendingRun]) -> Built:
+    out = Built()
+    if rec.compression_curves:
+        out.segments += compression_segments([b.compression for b in bending], rec.compression_curves)
+    if rec.bending_curves:
+        out.segments += bending_segments([b.bending for b in bending], rec.bending_curves)
+        if rec.bending_strength_Pa is not None:
+            out.skipped.append("bending.strength_Pa: not tested on its own, the bending curves' 'peak' segment is it")
+    elif rec.bending_strength_Pa is not None:
+        out.segments.append(scalar_segment("bending", "strength", "bending strength (peak stress)", "Pa",
+                                           [b.strength_Pa for b in bending], rec.bending_strength_Pa))
+    return out
