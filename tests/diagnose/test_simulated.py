@@ -82,3 +82,16 @@ def test_result_without_angle_refused(tmp_path):
     (folder / "result.json").write_text(json.dumps({"seed": 1}))
     with pytest.raises(UserError, match="no finite angle_deg"):
         load_repose_run(folder)
+
+
+def test_photographed_runs_load_as_recordings(tmp_path):
+    """Simulated piles made into a recordings folder read back with the same profile and angle."""
+    from demcal.diagnose.photograph import photograph
+    from demcal.recordings.load import load_recordings
+    runs = [write_repose_run(tmp_path / f"r{s}", seed=s, angle_deg=36.0 + s) for s in (1, 2)]
+    photograph(runs, tmp_path / "rec", mm_per_px=0.4)
+    rec = load_recordings(tmp_path / "rec")
+    assert rec.angle_deg.repeats == (37.0, 38.0)
+    assert [p.pixel_size_m for p in rec.photos] == [0.0004, 0.0004]
+    direct = load_repose_run(runs[0], pixel_size_m=0.0004).profile
+    np.testing.assert_allclose(rec.photos[0].profile.h_m, direct.h_m)
