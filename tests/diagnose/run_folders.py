@@ -37,7 +37,7 @@ def write_repose_run(folder: Path, *, seed: int, cone_deg: float = 37.0, angle_d
     out.to_csv(folder / "yade" / "particles.csv", index=False)
     angle = cone_deg if angle_deg is None else angle_deg
     (folder / "result.json").write_text(json.dumps({"angle_deg": angle, "angle_image_deg": angle, "seed": seed,
-                                                    "parameters": params(seed, levels)}))
+                                                    "profile": "tiny", "parameters": params(seed, levels)}))
     return folder
 
 
@@ -66,5 +66,5 @@ def write_bending_run(folder: Path, *, seed: int, levels=None) -> Path:
                   "stress_raw_Pa": b.stress_Pa, "support_force_N": b.stress_Pa * 1e-3}).to_csv(
         folder / "bending.csv", index=False)
     (folder / "result.json").write_text(json.dumps({"bending_strength_Pa": float(b.stress_Pa.max()), "seed": seed,
-                                                    "parameters": params(seed, levels)}))
+                                                    "profile": "tiny", "parameters": params(seed, levels)}))
     return folder

@@ -58,6 +58,7 @@ def test_locate_runs_writes_rows_summary_and_figures(tmp_path, capsys):
             ("bending", "post-peak softening")} <= tests
     assert ("bending", "strength") not in tests  # the curves' peak is that test
     assert any("strength_Pa" in s for s in located["not_compared"])
+    assert "compression runs are at profile tiny" in located["cautions"][0]  # scaled newtons said so
     for r in rows:
         assert {"test", "segment", "test_kind", "statistic", "p_value", "p_adjusted", "flagged", "direction"} <= set(r)
     angle = next(r for r in rows if r["segment"] == "repose angle")

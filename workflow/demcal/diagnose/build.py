@@ -25,6 +25,7 @@ from demcal.recordings.load import Recordings
 class Built:
     segments: list[Segment] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)  # recorded things not compared, and why
+    cautions: list[str] = field(default_factory=list)  # compared, but read the rows with this in mind
 
 
 def needs(rec: Recordings) -> set[str]:
@@ -62,6 +63,7 @@ def build_segments(rec: Recordings, repose: list[ReposeRun], bending: list[Bendi
         built = _bending(rec, bending)
         out.segments += built.segments
         out.skipped += built.skipped
+        out.cautions += built.cautions
     elif "bending" in needs(rec):
         out.skipped.append("compression/bending: no simulated bending run given")
     out.skipped += [f"scalars.{k}: no simulated counterpart in the run results yet" for k in rec.scalars]
@@ -82,6 +84,13 @@ def _bending(rec: Recordings, bending: list[BendingRun]) -> Built:
     out = Built()
     if rec.compression_curves:
         out.segments += compression_segments([b.compression for b in bending], rec.compression_curves)
+        profiles = sorted({str(b.profile) for b in bending} - {"paper"})
+        if profiles:
+            # a reduced profile presses a smaller, softer mat: its newtons and millimetres are not the lab's
+            out.cautions.append(f"the compression runs are at profile {', '.join(profiles)}, whose mould size and "
+                                "stiffness are scaled (docs/profiles-and-convergence.md): loading slope, peak force "
+                                "and springback compare with a lab curve only at profile 'paper'; the hold decay "
+                                "and the unloading slope are relative to the force and compare at any profile")
     if rec.bending_curves:
         out.segments += bending_segments([b.bending for b in bending], rec.bending_curves)
         if rec.bending_strength_Pa is not None:

@@ -95,7 +95,7 @@ def curves_figure(sim_bending, rec_compression, rec_bending, rows: list[dict], p
 
 
 def scalars_figure(segments, rows: list[dict], path: Path) -> Path:
-    fig, axes = plt.subplots(1, len(segments), figsize=(3.2 * len(segments), 3.6), squeeze=False)
+    fig, axes = plt.subplots(1, len(segments), figsize=(3.4 * len(segments), 4.2), squeeze=False)
     for ax, seg in zip(axes[0], segments):
         flagged = seg.name in flagged_segments(rows, seg.test)
         sim, rec = np.asarray(seg.sim, float), np.asarray(seg.rec, float)
@@ -104,11 +104,12 @@ def scalars_figure(segments, rows: list[dict], path: Path) -> Path:
         if rec.size > 1:
             ax.plot(np.full(rec.size, 2.0), rec, "o", color=REC, alpha=0.7, label=f"recorded ({rec.size})")
         ax.errorbar([3], [rec.mean()], yerr=[rec.std(ddof=1)] if rec.size > 1 else None, fmt="s", color=REC,
-                    capsize=4, label=None if rec.size > 1 else f"recorded mean (n={seg.rec_n or 1}, sd unknown)")
+                    capsize=4, label=None if rec.size > 1 else
+                    f"recorded{f' mean of {seg.rec_n}' if seg.rec_n else ''} (spread unknown)")
         ax.set_xticks([0, 1, 2, 3], ["seeds", "mean\n+-sd", "recorded", "mean"], fontsize=8)
         ax.set_xlim(-0.5, 3.5)
         ax.set_title(f"{seg.test}: {seg.name}" + (" (flagged)" if flagged else ""), color=FLAG if flagged else REC,
                      fontsize=10)
         ax.set_ylabel(seg.unit)
-        ax.legend(fontsize=7, loc="best")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2))  # below: never over a seed
     return _save(fig, path)

@@ -100,10 +100,11 @@ def _write_outputs(out: Path, rows, text, built, rec, repose, bending) -> list[P
     write_json_atomic(out / "located.json", {
         "recordings": rec.folder, "recorded": rec.what(),
         "simulated": {"repose": [r.folder for r in repose], "bending": [b.folder for b in bending]},
-        "not_compared": built.skipped, "summary": text, "rows": rows})
+        "not_compared": built.skipped, "cautions": built.cautions, "summary": text, "rows": rows})
     df = pd.DataFrame(rows)
     df[[c for c in CSV_COLUMNS if c in df.columns]].to_csv(out / "located.csv", index=False, float_format="%.6g")
-    (out / "summary.txt").write_text("\n".join(text + [f"Not compared: {s}." for s in built.skipped]) + "\n")
+    (out / "summary.txt").write_text("\n".join(text + [f"Caution: {c}." for c in built.cautions]
+                                               + [f"Not compared: {s}." for s in built.skipped]) + "\n")
     figs = []
     if rec.photos:
         figs.append(figures.pile_figure([r.profile for r in repose], [p.profile for p in rec.photos], rows,
@@ -140,6 +141,8 @@ def run(args) -> int:
     built = build_segments(rec, repose, bending)
     for s in built.skipped:
         log(f"not compared: {s}")
+    for c in built.cautions:
+        log(f"caution: {c}")
     log(f"testing {len(built.segments)} segments")
     rows = locate(built.segments, alpha=args.alpha)
     text = summary(rows)
@@ -150,7 +153,7 @@ def run(args) -> int:
         print(f"{r['test']:<12} {r['segment']:<28} {r['test_kind']:<22} stat {r['statistic']:>8.3g}  "
               f"p {r['p_value']:.3g}  p_adj {r['p_adjusted']:.3g}  {'FLAGGED' if r['flagged'] else '-':<7} "
               f"{r['direction']}")
-    print("\n".join(text))
+    print("\n".join(text + [f"Caution: {c}." for c in built.cautions]))
     return 0
 
 

@@ -45,6 +45,7 @@ class ReposeRun:
 class BendingRun:
     folder: str
     seed: int | None
+    profile: str | None  # the fidelity profile: forces and lengths of the mat scale with it
     strength_Pa: float
     compression: CompressionCurve
     bending: BendingCurve
@@ -152,5 +153,5 @@ def load_bending_run(folder: Path) -> BendingRun:
     strength = res.get("bending_strength_Pa")
     if not isinstance(strength, (int, float)) or not math.isfinite(strength):
         raise UserError(f"{folder / 'result.json'}: no finite bending_strength_Pa; not a bending result")
-    return BendingRun(str(folder), res.get("seed"), float(strength),
+    return BendingRun(str(folder), res.get("seed"), res.get("profile"), float(strength),
                       compression_curve(folder / "compression.csv"), bending_curve(folder / "bending.csv"))
