@@ -5,4 +5,9 @@ pile.py, compression.py, bending.py   segment definitions per laboratory test
 noise.py      standardised residual against the combined seed + replicate noise
 runs.py       Wald-Wolfowitz runs test for sign clustering along a curve
 locate.py     all tests of all segments, the multiple-testing correction, plain-words summary
+simulated.py  simulated run folders -> pile profiles (rendered, measured like photos), curves, scalars
+build.py      the segments of every test a recordings folder holds
+simulate.py   N cached seeds of the tests the recordings need (demcal locate --config)
+figures.py, locate_cli.py   the `demcal locate` command and its figures
+photograph.py simulated repose runs -> a recordings folder (a stand-in laboratory)
 """
