@@ -15,25 +15,31 @@ screening:
 response_surface:
   factors: [X6, X9, X10]
   # Table 4's ranges (X9 0.5-1.5, X10 1-3 J/m2) make tiny piles cohesive columns that stand where
-  # the cylinder was: all 14 BBD runs measured 82-90 deg on 2026-12-13 and no setting reached the
-  # 37.36 deg target. The CI study keeps the Table 1 ranges, where tiny piles do slump (X9 0.1 ->
-  # 12 deg, 0.7 -> 51 deg in tests/physics/test_repose.py).
+  # the cylinder was (all 14 BBD runs 82-90 deg, 2026-12-13). Table 1's ranges (X9 0.1-0.7, X10
+  # 0.2-0.8) put the target at the box's edge of heaps: the model's optimum verified at 23.9 deg
+  # (2026-12-15). This box is centred on where the default study (config.yaml, same profile and
+  # physics) verified 37.48 deg over 74 seeds: X6 0.044, X9 0.544, X10 0.479 (docs/measurements/
+  # 2026-12-15-default-study-tiny.md), so the small design is fitted where the target lies.
   ranges:
     X6:  {low: 0.02, high: 0.06}
-    X9:  {low: 0.1,  high: 0.7}
-    X10: {low: 0.2,  high: 0.8}
+    X9:  {low: 0.4,  high: 0.7}
+    X10: {low: 0.3,  high: 0.7}
   center_points: 2                # 12 edge + 2 centre = 14 runs (2 centres give 1 pure-error df)
   reduction: backward
   drop: null
-# No refine stage here: this box does not calibrate at CI size. Measured 2026-12-15 (this config,
-# tolerance 4 deg, refine seeds 5001-): the seed spread grows with the angle, sd 3.3 deg at 25 deg,
-# 7.8 deg (24 seeds) at 39 deg where standing columns mix with heaps, so after 41 runs the best
-# round was 39.53 +- 3.43 deg (23 seeds) and +-4 deg needed ~35 seeds at a setting closer to target:
-# more than 60 runs, ~25 min of 2 cores on top of this study's ~10 (docs/calibration.md). The
-# default study (config.yaml) is the verified calibration; the CI test runs this study with a
-# reduced refine stage to exercise every step.
+# The refine stage at a tolerance a CI-sized study can reach: at tiny the seed-to-seed spread at
+# the target is 6.1 deg (74 seeds, default study) to 7.8 deg (24 seeds, 2026-12-15), so a 95 %
+# interval of +-0.7 x 5 deg needs ~14-30 seeds, +-2 deg ~75-100. Measured 2026-12-16: calibrated,
+# 35.23 deg [32.80, 37.66] over 30 seeds after 41 refine runs (docs/calibration.md, "Measured at
+# tiny"). +-5 deg checks the stage's verdict end to end within the CI budget; the verified
+# calibration is the default study's (+-2 deg).
 calibration:
-  refine: false
+  refine: true
+  tolerance_deg: 5.0
+  max_runs: 50
+  first_seeds: 6
+  max_seeds: 30
+  seed_base: 5000
 verification:
   seeds: [3001, 3002]
   bending:

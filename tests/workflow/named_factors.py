@@ -36,12 +36,8 @@ def named_config(source=CONFIG_DIR / "tiny.yaml") -> dict:
     return cfg
 
 
-# The refine stage at CI size: every step (line, decisions as checkpoints, runs, the final answer)
-# in at most 12 runs; a verified calibration at tiny needs ~100 seeds (docs/calibration.md).
-REDUCED_REFINE = {"refine": True, "tolerance_deg": 5.0, "max_runs": 12, "first_seeds": 3, "max_seeds": 6}
-
-
 def write_named_config(path, refine: dict | None = None) -> str:
+    """The named study as a config file; `refine` replaces its calibration section."""
     cfg = named_config()
     if refine:
         cfg["calibration"] = dict(refine)

@@ -29,11 +29,11 @@ def test_changed_range_rewrites_the_design(tmp_path):
     cfgfile.write_text(yaml.safe_dump(cfg))
     make_design(tmp_path, cfgfile)
     bbd = pd.read_csv(tmp_path / "results/bbd/design.csv")
-    assert sorted(bbd["X9_actual"].round(12).unique()) == [0.1, 0.4, 0.7]
+    assert sorted(bbd["X9_actual"].round(12).unique()) == [0.4, 0.55, 0.7]
 
-    cfg["response_surface"]["ranges"]["X9"] = {"low": 0.2, "high": 0.6}
+    cfg["response_surface"]["ranges"]["X9"] = {"low": 0.45, "high": 0.65}
     cfgfile.write_text(yaml.safe_dump(cfg))
     log = make_design(tmp_path, cfgfile)
     assert "bbd_setup" in log and "pb_setup" not in log  # only the stage whose tables changed
     bbd = pd.read_csv(tmp_path / "results/bbd/design.csv")
-    assert sorted(bbd["X9_actual"].round(12).unique()) == [0.2, 0.4, 0.6]
+    assert sorted(bbd["X9_actual"].round(12).unique()) == [0.45, 0.55, 0.65]

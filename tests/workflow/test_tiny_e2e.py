@@ -2,7 +2,8 @@
 X9 -> gamma_RRS, ...), through the whole DAG on real YADE, then the report, then a rerun that must
 do nothing. The names are the only difference: seeds, levels and physics are config/tiny.yaml's.
 
-Slow (real simulations: 24 repose runs of 40-150 s and 2 bending runs of ~35 s, on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
+Slow (real simulations: 24 repose runs of 40-150 s, the refine stage's runs of ~40 s and 2 bending runs
+of ~35 s, on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
 (resuming whatever is missing there) instead of a fresh temporary folder.
 """
 from __future__ import annotations
@@ -20,7 +21,7 @@ import pytest
 from demcal.paths import ROOT
 from demcal.stats import designs, tables
 
-from .named_factors import NAMES, REDUCED_REFINE, write_named_config
+from .named_factors import NAMES, write_named_config
 
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 
@@ -36,7 +37,7 @@ def smk(workdir, *args, timeout=3600):
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     wd = Path(os.environ.get("DEMCAL_E2E_WORKDIR") or tmp_path_factory.mktemp("tiny"))
-    write_named_config(wd / "study_named.yaml", refine=REDUCED_REFINE)
+    write_named_config(wd / "study_named.yaml")  # tiny.yaml's own refine stage (+-5 deg, 50 runs)
     res = smk(wd, "-j2", "--keep-going", "--rerun-incomplete")
     assert res.returncode == 0, res.stdout[-5000:] + res.stderr[-5000:]
     rep = smk(wd, "--report", str(wd / "results" / "report.html"), timeout=600)
@@ -155,15 +156,16 @@ def test_bending_summary_agrees_with_runs(workdir):
     assert "How far profile 'tiny' is from convergence" in md and "100x softer" in md
 
 
-def test_refine_stage_ends_with_one_answer(workdir):
-    """The reduced refine stage: rounds as checkpoint decisions, each round's runs at its point's
-    levels with the refine seeds, and calibration.json agreeing with them."""
+def test_refine_stage_ends_calibrated(workdir):
+    """tiny.yaml's refine stage ends calibrated at its own tolerance: rounds as checkpoint
+    decisions, each round's runs at its point's levels with the refine seeds, the last round's 95 %
+    interval inside 37.36 +- 5 deg, and calibration.json agreeing with the runs."""
     r = workdir / "results"
     cal = json.loads((r / "calibrated" / "calibration.json").read_text())
-    assert cal["status"] in ("calibrated", "not_calibrated") and cal["reason"]
-    if cal["status"] == "not_calibrated":
-        assert cal["reason"].split(":")[0] in ("budget spent", "target outside the box",
-                                               "noise too large for the tolerance")
+    assert cal["status"] == "calibrated", cal["reason"]
+    assert cal["tolerance_deg"] == 5.0 and cal["target_deg"] == 37.36
+    low, high = cal["verified"]["ci95_deg"]
+    assert 37.36 - 5.0 <= low <= cal["verified"]["mean_deg"] <= high <= 37.36 + 5.0
     rounds = pd.read_csv(r / "calibrated" / "rounds.csv")
     decisions = sorted((r / "refine" / "decisions").glob("*.json"), key=lambda p: int(p.stem))
     assert len(rounds) == cal["rounds"] == len(decisions) - 1 >= 1
@@ -180,7 +182,10 @@ def test_refine_stage_ends_with_one_answer(workdir):
             angles.append(res["angle_deg"])
             used.add((d["point"], seed))
         assert math.isclose(row["mean_deg"], sum(angles) / len(angles), rel_tol=1e-12)
-    assert cal["refine_runs"] == len(used) <= 12
+    last = rounds.iloc[-1]
+    assert last["inside"] and math.isclose(last["mean_deg"], cal["verified"]["mean_deg"], rel_tol=1e-12)
+    assert cal["verified"]["n_seeds"] == last["seeds"]
+    assert cal["refine_runs"] == len(used) <= 50
     assert cal["dem_runs"] == 8 + 14 + 2 + len(used)
     assert "Calibration status:" in (r / "summary.md").read_text()
 
@@ -189,6 +194,7 @@ def test_report_renders(workdir):
     html = (workdir / "results" / "report.html").read_text(errors="replace")
     assert len(html) > 100_000 and "Study summary" in html
     assert "curves.png" in html and "mats.png" in html  # the bending figures are in the report
+    assert "rounds.png" in html  # and the refine rounds
 
 
 def test_rerun_does_nothing(workdir):
