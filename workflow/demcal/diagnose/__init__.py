@@ -10,4 +10,5 @@ build.py      the segments of every test a recordings folder holds
 simulate.py   N cached seeds of the tests the recordings need (demcal locate --config)
 figures.py, locate_cli.py   the `demcal locate` command and its figures
 photograph.py simulated repose runs -> a recordings folder (a stand-in laboratory)
+decide.py     which mechanism explains the located residual (issue 16's rule, linear in the signatures)
 """
