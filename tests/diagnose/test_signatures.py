@@ -124,3 +124,9 @@ def test_a_seed_without_a_value_is_said_so():
     r = S.effect([1.0, 2.0, 3.0], [1.5, np.nan, 3.5], 1.0)
     assert np.isnan(r["difference"]) and np.isnan(r["z"]) and np.isnan(r["t"])
     assert S.direction(r, "up", "down") == "not measured (a seed has no value)"
+
+
+def test_float_rounding_is_no_effect():
+    off = np.array([2.2e-5, 2.2e-5, 2.2e-5])
+    r = S.effect(off, off + np.array([0.0, 0.0, 1.4e-17]), 1.0)
+    assert r["difference"] == 0.0 and r["z"] == 0.0

@@ -10,4 +10,5 @@ build.py      the segments of every test a recordings folder holds
 simulate.py   N cached seeds of the tests the recordings need (demcal locate --config)
 figures.py, locate_cli.py   the `demcal locate` command and its figures
 photograph.py simulated repose runs -> a recordings folder (a stand-in laboratory)
+signatures.py, signatures_cli.py   each mechanism's paired effect per segment, cached (`demcal signatures`)
 """

@@ -86,6 +86,8 @@ def effect(off: np.ndarray, on: np.ndarray, d_param: float) -> dict:
         raise ValueError(f"paired seeds needed (>= 2 of each, same count); got {off.size} and {on.size}")
     d = on - off
     mean = float(d.mean())
+    if abs(mean) <= 1e-12 * np.abs(np.concatenate([off, on])).max(initial=0.0):
+        mean = 0.0  # below the values' float resolution (the same run rounded differently), not an effect
     se = float(d.std(ddof=1) / np.sqrt(d.size))
     noise = float(off.std(ddof=1))
     def ratio(a, b):

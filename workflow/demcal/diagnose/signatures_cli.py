@@ -36,7 +36,17 @@ def add_arguments(p):
 
 
 def _fmt(x: float) -> str:
-    return "nan" if not np.isfinite(x) else f"{x:.3g}"
+    return f"{x:.3g}" if np.isfinite(x) else ("nan" if np.isnan(x) else ("inf" if x > 0 else "-inf"))
+
+
+def t_crit(n: int, alpha: float = 0.05) -> float:
+    from scipy.stats import t
+    return float(t.ppf(1 - alpha / 2, n - 1))
+
+
+def _noise(values: pd.Series) -> str:
+    lo, hi = values.min(), values.max()
+    return _fmt(lo) if hi <= 1.05 * lo else f"{_fmt(lo)}-{_fmt(hi)}"
 
 
 def table_markdown(df: pd.DataFrame) -> str:
@@ -44,8 +54,9 @@ def table_markdown(df: pd.DataFrame) -> str:
     mechs = list(dict.fromkeys(df["mechanism"]))
     head = "| test | segment | unit | seed noise (sd) | " + " | ".join(f"`{m}`" for m in mechs) + " |"
     lines = [head, "|" + "---|" * (4 + len(mechs))]
-    # the noise is the baseline's sd: the same runs for every mechanism; its value differs a little
-    # only where the bands or grids depend on both sides (pile grid extent, pre-peak range)
+    # the noise is the baseline's sd: the same runs for every mechanism; it differs between columns
+    # only where a band or grid depends on both sides (the pile's grid extent, the pre-peak range):
+    # then its range is shown, and each cell's z uses its own
     for (test, seg), g in df.groupby(["test", "segment"], sort=False):
         cells = []
         for m in mechs:
@@ -55,8 +66,10 @@ def table_markdown(df: pd.DataFrame) -> str:
                 continue
             r = r.iloc[0]
             mark = "**" if abs(r["z"]) > 2 else ""
-            cells.append(f"{mark}{_fmt(r['difference'])} ({_fmt(r['z'])}){mark}")
-        lines.append(f"| {test} | {seg} | {g['unit'].iloc[0]} | {_fmt(g['noise'].median())} | " + " | ".join(cells) + " |")
+            # dagger: the paired t test rejects 'no effect' at 5 % (two-sided, n - 1 df)
+            dagger = " †" if np.isfinite(r["t"]) and abs(r["t"]) > t_crit(int(r["n"])) else ""
+            cells.append(f"{mark}{_fmt(r['difference'])} ({_fmt(r['z'])}){mark}{dagger}")
+        lines.append(f"| {test} | {seg} | {g['unit'].iloc[0]} | {_noise(g['noise'])} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
