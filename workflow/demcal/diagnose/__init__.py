@@ -11,4 +11,5 @@ simulate.py   N cached seeds of the tests the recordings need (demcal locate --c
 figures.py, locate_cli.py   the `demcal locate` command and its figures
 photograph.py simulated repose runs -> a recordings folder (a stand-in laboratory)
 decide.py     which mechanism explains the located residual (issue 16's rule, linear in the signatures)
+signatures.py, signatures_cli.py   each mechanism's paired effect per segment, cached (`demcal signatures`)
 """
