@@ -207,7 +207,7 @@ def press(rig, p):
     rig.result.update({"compression_time_s": t_comp, "target_compression_force_N": p.max_force})
 
 
-def hold(rig, p, relax=None):
+def hold(rig, p, relax=None, consolidation=None):
     """3. The ram position is held; returns the sphere-sphere normal forces at the end (they set
     the bond strengths). `relax`: the hold_relaxation mechanism, whose clock runs on lab time
     during the hold only, so the relaxation at its end is the law's at the lab's hold time."""
@@ -223,6 +223,12 @@ def hold(rig, p, relax=None):
     if rig.lumps is not None:   # the compaction scene, with its lumps, ends here
         rig.result["agglomerates"] = rig.lumps.summary()
     hold_forces = contact_normal_forces(rig.all_spheres)
+    # the adhesion consolidation built, per contact, for the bonds (the scene is rebuilt next)
+    rig.pull_offs = consolidation.pull_offs() if consolidation is not None else None
+    if rig.pull_offs:
+        po = sorted(rig.pull_offs.values())
+        rig.result["consolidation_adhesion"] = {"contacts_end_of_hold": len(po),
+                                                "pull_off_median_N": po[len(po) // 2], "pull_off_max_N": po[-1]}
     f_end_hold = rig.ram_force()
     rig.z_hold_end = rig.ram_z()
     rig.thickness_hold = rig.z_hold_end     # the floor is at z = 0
@@ -283,7 +289,7 @@ def bond(rig, p, bonds_mech, hold_forces):
     dt_bonded = set_time_step(p.dt_safety)     # the bonded moduli may differ (bonded_materials)
     O.step()                                   # bonds form on every contact present now
     stop_reach(bo1s, ig2ss, p.bond_reach)
-    rig.bonds = bonds_mech.install(hold_forces, rig.material_names)
+    rig.bonds = bonds_mech.install(hold_forces, rig.material_names, rig.pull_offs)
     rig.bond_keys = [(a, b) for a, b, _, _ in rig.bonds]
     wd.calibrate(rig.d_mean)
     fn_list = sorted(b[2] for b in rig.bonds)
@@ -431,7 +437,7 @@ def run(params, outdir, log):
         relax.freeze_clock()       # no relaxation while the mat settles and is pressed
     rig = fill(params, p, ids, model, log)
     press(rig, p)
-    hold_forces = hold(rig, p, relax)
+    hold_forces = hold(rig, p, relax, model.mechanism("consolidation_adhesion"))
     bond(rig, p, bonds_mech, hold_forces)
     unload(rig, p)
     eject(rig, p)

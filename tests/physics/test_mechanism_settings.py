@@ -168,3 +168,37 @@ def test_hold_relaxation_clock_runs_on_lab_time_during_the_hold_only():
     relax._restart_clock(0.0, now=0.25)             # after the hold: no further relaxation
     assert relax.clock(1.0) == pytest.approx(60.0)
     assert relax.relaxed_share(60.0) == pytest.approx(0.3 * (1 - math.exp(-6.0)))
+
+
+def test_consolidated_pull_off_carries_into_the_mat_bonds():
+    """With consolidation_adhesion, a bond's adhesive part is its contact's own pull-off at the end
+    of the hold (A0 + min(c delta_max, cap)), not the pair's bare JKR value (before 2026-12-16 the
+    mechanism could not act on the bending peak at all)."""
+    from demcal_yade.contact.compaction_bonds import CompactionBonds
+    from demcal_yade.contact.consolidation_adhesion import ConsolidationAdhesion
+    from demcal_yade.jkr import pull_off_force
+
+    cfg = with_mechanisms({"name": "consolidation_adhesion", "growth": 50.0, "cap": 0.01})
+    profile = sorted(cfg["bending_profiles"])[0]
+    p = bending_params(cfg, profile, 1)
+    entries = {m["name"]: m for m in p["contact_model"]["mechanisms"] if isinstance(m, dict)}
+
+    class Model:
+        pairs = p["pairs"]
+
+        @staticmethod
+        def mechanism(name):
+            return None
+
+    con = ConsolidationAdhesion(Model, entries["consolidation_adhesion"])
+    a0 = 1e-3
+    con.state = {(7, 3): [10, 2e-5, a0], (4, 9): [12, 1.0, a0]}   # (iterMadeReal, delta_max, A0)
+    po = con.pull_offs()
+    assert po[(3, 7)] == pytest.approx(a0 + con.growth * 2e-5)      # keys sorted as the bonds' are
+    assert po[(4, 9)] == pytest.approx(a0 + con.cap)                 # saturated at the cap
+    bonds = CompactionBonds(Model, entries["compaction_bonds"])
+    bare = bonds.strengths("RRS-RRS", 1e-3, 0.1)
+    own = bonds.strengths("RRS-RRS", 1e-3, 0.1, pull_off=po[(4, 9)])
+    jkr = pull_off_force(float(Model.pairs["RRS-RRS"]["surface_energy"]), 1e-3)
+    factor = float(entries["compaction_bonds"]["bond_factor"])
+    assert own[0] - bare[0] == pytest.approx(factor * (po[(4, 9)] - jkr))

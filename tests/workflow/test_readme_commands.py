@@ -68,9 +68,26 @@ def test_readme_study_commands_dry_run(clone, cmd):
 
 
 def test_readme_one_run_command_runs(clone):
-    (cmd,) = [c for c in readme_commands() if c.startswith("demcal ")]
+    (cmd,) = [c for c in readme_commands() if c.startswith("demcal repose ")]
     res = sh(f".venv/bin/{cmd}", clone, timeout=900)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     out = clone / shlex.split(cmd)[shlex.split(cmd).index("--out") + 1]
     assert (out / "result.json").is_file() and (out / "pile.png").is_file()
     assert "angle" in res.stdout
+
+
+def test_readme_locate_command_parses_and_names_shipped_recordings():
+    """The README's `demcal locate` line needs a finished study (its levels.json), so it is not
+    run here: its options must parse and the recordings folder it names must ship."""
+    import argparse
+    import importlib
+
+    from demcal.cli import SUBCOMMANDS
+
+    (cmd,) = [c for c in readme_commands() if c.startswith("demcal locate ")]
+    words = shlex.split(cmd)
+    parser = argparse.ArgumentParser(prog="demcal locate", exit_on_error=False)
+    importlib.import_module(SUBCOMMANDS["locate"][0]).add_arguments(parser)
+    args = parser.parse_args(words[2:])
+    assert (ROOT / args.recordings / "recordings.yaml").is_file()
+

@@ -55,13 +55,16 @@ class CompactionBonds(Mechanism):
             raise ValueError(f"compaction_bonds: setting {key!r} missing")
         return float(v)
 
-    def strengths(self, pair, r_eff, f_hold):
+    def strengths(self, pair, r_eff, f_hold, pull_off=None):
         """(F_n,max, F_s,max) in N of a bond of `pair` with effective radius r_eff (m) whose
-        contact carried f_hold (N, simulated) at the end of the hold."""
-        gamma = float(self.model.pairs[pair]["surface_energy"])
+        contact carried f_hold (N, simulated) at the end of the hold. pull_off: the contact's own
+        pull-off force at the end of the hold when a mechanism changed it (consolidation_adhesion:
+        A0 + min(c delta_max, cap)); else the pair's JKR pull-off."""
+        if pull_off is None:
+            pull_off = pull_off_force(float(self.model.pairs[pair]["surface_energy"]), r_eff)
         # strength_scale: the diagnosis candidate's own strength knob (docs/mechanisms.md),
         # a multiplier on the rule so that 1 is the calibrated mat
-        fn = self._f("strength_scale", 1.0) * self._f("bond_factor") * (pull_off_force(gamma, r_eff)
+        fn = self._f("strength_scale", 1.0) * self._f("bond_factor") * (pull_off
                                        + self._f("force_factor") * max(f_hold, 0.0)
                                        * self._f("force_scale", 1.0))
         return fn, self._f("shear_ratio") * fn
@@ -94,9 +97,10 @@ class CompactionBonds(Mechanism):
         return (Ip2_JCFpmMat_JCFpmMat_JCFpmPhys(cohesiveTresholdIteration=int(bond_until_iter)),
                 Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM(neverErase=False))
 
-    def install(self, hold_forces, material_names):
+    def install(self, hold_forces, material_names, pull_offs=None):
         """Set each bond's strengths from the rule and its rest overlap. hold_forces:
-        {(id1, id2): F_n at end of hold}. Returns the list of bonds (id1, id2, F_n,max, F_s,max).
+        {(id1, id2): F_n at end of hold}; pull_offs: {(id1, id2): the contact's pull-off then} when
+        a mechanism tracks it per contact. Returns the list of bonds (id1, id2, F_n,max, F_s,max).
 
         Rest overlap: JCFpm makes a new contact stress-free (rest overlap = current overlap). A bond
         keeps `plastic_fraction` of its overlap at the end of the hold as permanent (the plastic
@@ -124,7 +128,8 @@ class CompactionBonds(Mechanism):
             pair = pair_key(material_names[b1.material.id], material_names[b2.material.id])
             r_eff, _ = contact_radii(i, O.bodies)
             key = (min(i.id1, i.id2), max(i.id1, i.id2))
-            fn, fs = self.strengths(pair, r_eff, hold_forces.get(key, 0.0))
+            fn, fs = self.strengths(pair, r_eff, hold_forces.get(key, 0.0),
+                                    None if pull_offs is None else pull_offs.get(key))
             i.phys.FnMax = fn
             i.phys.FsMax = fs
             bonds.append((key[0], key[1], fn, fs))

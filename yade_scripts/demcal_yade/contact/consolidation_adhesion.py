@@ -56,6 +56,13 @@ class ConsolidationAdhesion(Mechanism):
         __main__._demcal_consolidation = self.step
         return [PyRunner(command="_demcal_consolidation()", iterPeriod=self.period, label="demcalConsolidation")]
 
+    def pull_offs(self):
+        """{(id1, id2), id1 < id2: A0 + min(c delta_max, cap)} of the contacts tracked now: what the
+        mat test's compaction bonds take as each contact's adhesion at the end of the hold, so the
+        cohesion that consolidation built carries into the bonded mat."""
+        return {(min(a, b), max(a, b)): s[2] + min(self.growth * s[1], self.cap)
+                for (a, b), s in self.state.items()}
+
     def step(self):
         from yade import O
         state, growth, cap = self.state, self.growth, self.cap
