@@ -17,6 +17,7 @@ SUBCOMMANDS = {
     "repose": ("demcal.sim.repose_cli", "one cylinder-lifting angle-of-repose run in YADE"),
     "bending": ("demcal.sim.bending_cli", "compress a substrate mat and break it in 3-point bending"),
     "locate": ("demcal.diagnose.locate_cli", "compare simulated runs with recordings: where the misfit exceeds noise"),
+    "twin": ("demcal.diagnose.twin_cli", "recordings from YADE with a hidden, concealed mechanism (truth kept apart)"),
 }
 
 

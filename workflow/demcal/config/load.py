@@ -8,6 +8,7 @@ config and reject the same configs with a message naming the field.
 from __future__ import annotations
 
 import copy
+import functools
 from pathlib import Path
 
 import yaml
@@ -63,8 +64,16 @@ def load_config(path=None) -> dict:
     return cfg
 
 
+@functools.lru_cache(maxsize=4)
+def _parsed_schema(path: str, mtime_ns: int) -> dict:
+    return yaml.safe_load(Path(path).read_text())
+
+
 def _schema() -> dict:
-    return yaml.safe_load(SCHEMA.read_text())
+    """The schema, parsed once per file version: every run's parameters read it several times
+    (a candidate mechanism's defaults), and the pure-Python YAML parse costs ~0.1 s each.
+    A copy, so no caller can change the cached one."""
+    return copy.deepcopy(_parsed_schema(str(SCHEMA), SCHEMA.stat().st_mtime_ns))
 
 
 def _default_filling_validator():

@@ -26,19 +26,27 @@ from demcal.measure.particles import load_particles
 from demcal.recordings.load import FILE_NAME
 
 
+def rendered_pile(run_folder: Path, mm_per_px: float):
+    """(ReposeRun, front-view render at mm_per_px) of a repose run; refuses a pile the photo code
+    cannot measure. Also the twin's camera starts from this render (demcal.diagnose.twin)."""
+    if run_kind(Path(run_folder)) != "repose":
+        raise UserError(f"{run_folder}: not a repose run (a pile photo needs yade/particles.csv)")
+    px = mm_per_px * 1e-3
+    run = load_repose_run(Path(run_folder), pixel_size_m=px)
+    return run, pile_photo(load_particles(Path(run_folder) / "yade" / "particles.csv"), px)
+
+
 def photograph(runs: list[Path], out: Path, *, mm_per_px: float, source: str = "") -> Path:
     if len(runs) < 1:
         raise UserError("no repose run folder given")
-    for r in runs:
+    for r in runs:  # every folder checked before any photo is written
         if run_kind(Path(r)) != "repose":
             raise UserError(f"{r}: not a repose run (a pile photo needs yade/particles.csv)")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    px = mm_per_px * 1e-3
     photos, angles = [], []
     for r in runs:
-        run = load_repose_run(Path(r), pixel_size_m=px)  # refuses a pile the photo code cannot measure
-        img = pile_photo(load_particles(Path(r) / "yade" / "particles.csv"), px)
+        run, img = rendered_pile(Path(r), mm_per_px)
         name = f"pile_{run.seed}.png"
         write_png(out / name, img)
         photos.append({"file": name, "mm_per_px": mm_per_px, "floor_row": front_view_floor_row(img)})

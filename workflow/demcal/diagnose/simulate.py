@@ -64,8 +64,10 @@ def plan(kinds, cfg: dict, profile: str, seed_list: list[int], levels: dict, cac
     return out
 
 
-def ensure_runs(runs_plan, cfg: dict, profile: str, levels: dict, *, log=print) -> dict[str, list[Path]]:
-    """Simulate what the plan lacks, one run at a time; {kind: [folder per seed]}."""
+def ensure_runs(runs_plan, cfg: dict, profile: str, levels: dict, *, log=print,
+                simulate=None) -> dict[str, list[Path]]:
+    """Simulate what the plan lacks, one run at a time; {kind: [folder per seed]}.
+    simulate(kind) -> run function: the YADE runs by default (a test may give a fake)."""
     from demcal.sim.yade_runner import SimulationError
     todo = sum(not c for *_, c in runs_plan)
     out: dict[str, list[Path]] = {}
@@ -76,7 +78,7 @@ def ensure_runs(runs_plan, cfg: dict, profile: str, levels: dict, *, log=print) 
             continue
         log(f"{kind} seed {s}: simulating ({todo} run(s) left, this one included)")
         try:
-            _simulate(kind)(cfg, profile, s, levels, folder)
+            (simulate or _simulate)(kind)(cfg, profile, s, levels, folder)
         except SimulationError as exc:
             raise UserError(f"{kind} seed {s} failed ({exc}); its log is in {folder / 'yade'}") from None
         todo -= 1

@@ -1,0 +1,191 @@
+"""demcal twin without YADE: the strength -> setting mapping against the schema, the concealment
+loop on a known response, a whole twin on a fake simulator (its folder loads and names nothing of
+the truth), and the refusals of bad input before any simulation."""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from demcal.cli import main
+from demcal.config import load_config
+from demcal.diagnose import twin_setting as ts
+from demcal.diagnose.conceal import secant_conceal
+from demcal.diagnose.twin import TwinOptions, make_twin, twin_seeds
+from demcal.errors import UserError
+from demcal.paths import DEFAULT_CONFIG, SCHEMA
+from demcal.recordings.load import load_recordings
+from tests.diagnose import twin_fakes
+
+LEVELS = "docs/measurements/2026-12-16-locate/levels.json"
+SCHEMA_DEFS = yaml.safe_load(SCHEMA.read_text())["$defs"]
+# the main parameter each mechanism's strength moves (docs/diagnosis.md, the twins' table)
+EXPECTED = {"capillary_bridges": "mobile_liquid_share", "consolidation_adhesion": "growth",
+            "compaction_bonds": "strength_scale", "hold_relaxation": "alpha", "particle_shape": "aspect_ratio",
+            "agglomerates": "lump_fraction"}
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return load_config(DEFAULT_CONFIG)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_strength_maps_off_to_top_of_the_documented_range(cfg, name):
+    prop = SCHEMA_DEFS[f"mechanism_{name}"]["properties"][EXPECTED[name]]
+    lo, hi = prop["x-range"]
+    off = ts.MAIN[name].off
+    assert ts.MAIN[name].parameter == EXPECTED[name]
+    assert lo <= off <= hi or (off == 0 and lo > 0)  # the off end: the range's low end, or below it (no liquid)
+    assert ts.mechanism_entry(name, 0.0, cfg) is None  # S = 0: the baseline, not listed
+    for s, want in ((0.5, off + 0.5 * (hi - off)), (1.0, hi)):
+        entry = ts.mechanism_entry(name, s, cfg)
+        value = entry[EXPECTED[name]]
+        if name == "particle_shape":
+            assert set(value) == {"RRS"}  # every sphere material of the study; RHB keeps its husk
+            value = value["RRS"]
+        assert value == pytest.approx(want)
+        merged = ts.merged_config(cfg, ts.overlay(DEFAULT_CONFIG, cfg, entry))  # the schema accepts it
+        listed = [m for m in merged["contact"]["mechanisms"] if isinstance(m, dict) and m["name"] == name]
+        assert len(listed) == 1 and merged["contact"]["mechanisms"][:3] == cfg["contact"]["mechanisms"][:3]
+
+
+def test_overlay_file_loads_as_a_config(cfg, tmp_path):
+    entry = ts.mechanism_entry("hold_relaxation", 0.5, cfg)
+    path = ts.write_overlay(tmp_path / "o.yaml", ts.overlay(DEFAULT_CONFIG, cfg, entry, 0.05), "test")
+    loaded = load_config(path)
+    assert loaded["bending_test"]["bonds"]["force_factor"] == 0.05
+    assert {"name": "hold_relaxation", "alpha": 0.3} in [
+        {k: m[k] for k in ("name", "alpha")} for m in loaded["contact"]["mechanisms"] if isinstance(m, dict)]
+
+
+def linear(slope, x_star, noise_se, rng):
+    calls = []
+
+    def measure(x):
+        calls.append(x)
+        return slope * (x - x_star) + rng.normal(0, noise_se), noise_se
+    return measure, calls
+
+
+def test_conceal_converges_on_a_linear_response():
+    rng = np.random.default_rng(0)
+    measure, calls = linear(40.0, 0.42, 0.05, rng)  # the prior slope (30) is off by a third
+    res = secant_conceal("X9", measure, 0.544, prior_slope=30.0, bounds=(0.1, 0.7), floor=0.2, max_steps=4)
+    assert res.converged and res.reason == "within the seed noise"
+    assert res.x == pytest.approx(0.42, abs=0.2 / 40 + 3 * 0.05 / 40)
+    assert 2 <= len(calls) <= 4  # the calibrated value, then one or two secant steps
+    assert abs(res.final.gap) <= res.final.tolerance
+
+
+def test_conceal_stops_within_noise_at_the_start_without_a_step():
+    measure, calls = linear(40.0, 0.544, 0.0, np.random.default_rng(1))
+    res = secant_conceal("X9", measure, 0.544, prior_slope=30.0, bounds=(0.1, 0.7), floor=0.5, max_steps=4)
+    assert res.converged and res.x == 0.544 and len(calls) == 1
+
+
+def test_conceal_stops_after_max_steps_and_keeps_the_best():
+    # a gap that no value closes (a mechanism the parameter cannot offset): 1.5-2.5 everywhere
+    def measure(x):
+        return 2.0 + 0.5 * math.sin(20 * x), 0.1
+    res = secant_conceal("X9", measure, 0.544, prior_slope=30.0, bounds=(-5.0, 5.0), floor=0.2, max_steps=3)
+    assert not res.converged and len(res.steps) == 4 and "after 3" in res.reason
+    assert res.x == min(res.steps, key=lambda s: abs(s.gap)).x
+
+
+def test_conceal_stops_at_a_bound():
+    res = secant_conceal("X9", lambda x: (40 * (x - 0.0), 0.1), 0.5, prior_slope=30.0, bounds=(0.1, 0.7),
+                         floor=0.2, max_steps=6)
+    assert not res.converged and "bound 0.1" in res.reason and res.x == pytest.approx(0.1)
+
+
+def test_seed_blocks_are_apart_from_the_calibration_and_the_diagnosis():
+    a, b = twin_seeds(0, 5, 3, 2), twin_seeds(999, 30, 30, 30)
+    for blocks in (a, b):
+        every = [s for v in blocks.values() for s in v]
+        assert len(set(every)) == len(every) and min(every) >= 20000
+    assert not set(twin_seeds(1, 30, 30, 30)["piles"]) & set(twin_seeds(2, 30, 30, 30)["piles"])
+
+
+def options(tmp_path, **kw):
+    base = dict(config=None, profile="tiny", mechanism="capillary_bridges", strength=0.5, seed=3,
+                out=tmp_path / "rec", truth=tmp_path / "truth" / "t.json", levels=Path(LEVELS))
+    return TwinOptions(**{**base, **kw})
+
+
+def test_twin_on_a_fake_simulator_loads_conceals_and_hides_the_truth(tmp_path):
+    twin_fakes.CALLS.clear()
+    o = options(tmp_path)
+    truth = make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    rec = load_recordings(o.out)
+    assert len(rec.photos) == 5 and len(rec.angle_deg.repeats) == 5
+    assert len(rec.compression_curves) == 3 and len(rec.bending_curves) == 3 and rec.bending_strength_Pa.n == 3
+    assert all(p.scale_from == "mm_per_px" and abs(p.profile.tilt_deg) > 0.5 for p in rec.photos)  # tilted, levelled
+    # the known response: +5 deg at S = 0.5 is taken back by X9 falling 5/40 = 0.125
+    ang = truth["concealment"]["angle"]
+    assert ang["converged"] and truth["retuned"]["X9"]["to"] == pytest.approx(0.544 - 0.125, abs=0.03)
+    peak = truth["concealment"]["peak"]
+    assert peak["converged"] and truth["retuned"]["bending_test.bonds.force_factor"]["to"] == pytest.approx(
+        0.033 / 1.15, rel=0.05)
+    assert truth["entry"] == {"name": "capillary_bridges", "mobile_liquid_share": pytest.approx(0.15)}
+    assert set(truth["seeds"]["piles"]).isdisjoint(range(1, 20000))
+    # the recorded headline matches the baseline within its noise
+    for name in ("angle", "peak"):
+        hw = truth["recorded_vs_baseline"][name]
+        assert abs(hw["difference"]) < 3 * hw["se"]
+    # nothing in DIR names the truth
+    for f in Path(o.out).iterdir():
+        text = f.read_bytes().lower()
+        words = [n.encode() for n in ts.NAMES if n != "none"] + [b"mobile_liquid", b"mechanism", b"truth"]
+        if f.suffix != ".jpg":  # short words turn up by chance in compressed image bytes
+            words += [b"x9", b"force_factor", b"twin_work", b"strength_scale"]
+        for word in words:
+            assert word not in text, (f.name, word)
+    assert Path(o.truth).is_file() and not Path(o.truth).is_relative_to(o.out)
+    assert (Path(o.truth).parent / "t_work" / "overlay.yaml").is_file()
+    n_runs = len(twin_fakes.CALLS)
+    make_twin(o, simulate=twin_fakes.no_simulation, log=lambda m: None)  # a rerun: every run cached
+    assert len(twin_fakes.CALLS) == n_runs
+    assert json.loads(Path(o.truth).read_text())["retuned"] == truth["retuned"]
+
+
+def test_null_twin_runs_the_baseline_and_nothing_else(tmp_path):
+    twin_fakes.CALLS.clear()
+    o = options(tmp_path, mechanism="none", strength=0.0, piles=2, bending=False)
+    truth = make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    assert truth["entry"] is None and truth["concealment"] == {"done": False, "why": "the baseline model: nothing to conceal"}
+    assert twin_fakes.CALLS == [("repose", s) for s in truth["seeds"]["piles"]]
+    assert len(load_recordings(o.out).photos) == 2
+
+
+@pytest.mark.parametrize("change,option", [
+    ({"mechanism": "wet_straw"}, "--mechanism"),
+    ({"strength": 1.5}, "--strength"),
+    ({"strength": -0.1}, "--strength"),
+    ({"strength": float("nan")}, "--strength"),
+    ({"levels": None}, "--levels"),
+    ({"levels": Path("no/such/levels.json")}, "--levels"),
+    ({"piles": 1}, "--piles"),
+    ({"seed": -1}, "--seed"),
+])
+def test_bad_input_refused_before_any_simulation(tmp_path, change, option):
+    with pytest.raises(UserError, match=option):
+        make_twin(options(tmp_path, **change), simulate=twin_fakes.no_simulation, log=lambda m: None)
+    assert not (tmp_path / "rec").exists()
+
+
+def test_truth_inside_out_refused(tmp_path):
+    with pytest.raises(UserError, match="--truth"):
+        make_twin(options(tmp_path, truth=tmp_path / "rec" / "t.json"), simulate=twin_fakes.no_simulation)
+
+
+def test_cli_refusal_names_the_option(tmp_path, capsys):
+    argv = ["twin", "--profile", "tiny", "--mechanism", "capillary_bridges", "--strength", "2", "--seed", "1",
+            "--levels", LEVELS, "--out", str(tmp_path / "rec"), "--truth", str(tmp_path / "t.json")]
+    assert main(argv) == 2
+    assert "--strength 2.0" in capsys.readouterr().err
+    argv[argv.index("capillary_bridges")] = "nonsense"
+    assert main(argv) == 2
+    assert "--mechanism 'nonsense'" in capsys.readouterr().err

@@ -1,0 +1,103 @@
+"""A twin's hidden mechanism: strength S in [0, 1] -> the contact.mechanisms entry, and the config
+overlay that switches it on.
+
+One main parameter per mechanism moves with S, linearly from the mechanism's "off" value (S = 0:
+it does nothing) to the top of the schema's documented range (`x-range`, S = 1), the scale
+decide.py's signatures use (1 = the top of the range). Every other setting of the mechanism stays
+at its schema default. At S = 0 the mechanism is left out of the list (exactly the baseline; some
+off values, e.g. a mobile liquid share of 0, are outside what the schema accepts).
+"""
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from demcal.errors import UserError
+
+
+@dataclass(frozen=True)
+class Main:
+    parameter: str
+    off: float  # the value at which the mechanism does nothing
+    why: str
+
+
+MAIN = {
+    "capillary_bridges": Main("mobile_liquid_share", 0.0, "no mobile water, no bridge (moisture stays 0.06)"),
+    "consolidation_adhesion": Main("growth", 0.0, "no growth: the pull-off stays the JKR one"),
+    "compaction_bonds": Main("strength_scale", 1.0, "x1: the calibrated mat bonds"),
+    "hold_relaxation": Main("alpha", 0.0, "no relaxed share (tau stays 10 s)"),
+    "particle_shape": Main("aspect_ratio", 1.0, "spheres stay spheres (every sphere particle material)"),
+    "agglomerates": Main("lump_fraction", 0.0, "no lumps (lumps of 4, 10 mN bonds)"),
+}
+NONE = "none"
+NAMES = (*MAIN, NONE)
+
+
+def documented_range(name: str) -> tuple[float, float]:
+    """The schema's x-range of the mechanism's main parameter."""
+    from demcal.config.load import _schema
+    prop = _schema()["$defs"][f"mechanism_{name}"]["properties"][MAIN[name].parameter]
+    lo, hi = prop["x-range"]
+    return float(lo), float(hi)
+
+
+def main_value(name: str, strength: float) -> float:
+    top = documented_range(name)[1]
+    off = MAIN[name].off
+    return off + float(strength) * (top - off)
+
+
+def check_choice(name: str, strength: float) -> None:
+    """UserErrors naming the option, before anything runs."""
+    if name not in NAMES:
+        raise UserError(f"--mechanism {name!r}: not a mechanism of the library; use one of {', '.join(NAMES)}")
+    if not (isinstance(strength, (int, float)) and math.isfinite(strength) and 0.0 <= strength <= 1.0):
+        raise UserError(f"--strength {strength!r}: give a number in [0, 1] (0 = off, 1 = the top of the "
+                        "mechanism's documented range)")
+
+
+def sphere_materials(cfg: dict) -> list[str]:
+    return sorted(n for n, p in cfg["particles"].items() if p["shape"] == "sphere")
+
+
+def mechanism_entry(name: str, strength: float, cfg: dict) -> dict | None:
+    """The contact.mechanisms entry at this strength; None when the model is the baseline."""
+    if name == NONE or strength == 0:
+        return None
+    value = main_value(name, strength)
+    if name == "particle_shape":
+        return {"name": name, "aspect_ratio": {m: value for m in sphere_materials(cfg)}}
+    return {"name": name, MAIN[name].parameter: value}
+
+
+def overlay(base_config: Path, cfg: dict, entry: dict | None, force_factor: float | None = None) -> dict:
+    """A config that extends base_config with the entry listed and (if given) the re-tuned
+    compaction-bond force_factor. Lists replace in `extends`, so the whole list is written."""
+    over: dict = {"extends": str(Path(base_config).resolve())}
+    if entry is not None:
+        mechs = [m for m in copy.deepcopy(cfg["contact"]["mechanisms"])
+                 if (m if isinstance(m, str) else m["name"]) != entry["name"]]
+        over["contact"] = {"mechanisms": mechs + [copy.deepcopy(entry)]}
+    if force_factor is not None:
+        over["bending_test"] = {"bonds": {"force_factor": float(force_factor)}}
+    return over
+
+
+def merged_config(cfg: dict, over: dict) -> dict:
+    """The overlay applied to the loaded base config, validated (defaults filled), as load_config
+    would give it from the written overlay file."""
+    from demcal.config.load import deep_merge, validate_config
+    return validate_config(deep_merge(cfg, {k: v for k, v in over.items() if k != "extends"}),
+                           source="twin overlay")
+
+
+def write_overlay(path: Path, over: dict, comment: str) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("".join(f"# {line}\n" for line in comment.splitlines()) + yaml.safe_dump(over, sort_keys=False))
+    return path
