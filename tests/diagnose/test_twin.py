@@ -165,6 +165,7 @@ def test_null_twin_runs_the_baseline_and_nothing_else(tmp_path):
     ({"strength": 1.5}, "--strength"),
     ({"strength": -0.1}, "--strength"),
     ({"strength": float("nan")}, "--strength"),
+    ({"mechanism": "none", "strength": 0.4}, "--strength"),
     ({"levels": None}, "--levels"),
     ({"levels": Path("no/such/levels.json")}, "--levels"),
     ({"piles": 1}, "--piles"),

@@ -59,6 +59,9 @@ def check_choice(name: str, strength: float) -> None:
     if not (isinstance(strength, (int, float)) and math.isfinite(strength) and 0.0 <= strength <= 1.0):
         raise UserError(f"--strength {strength!r}: give a number in [0, 1] (0 = off, 1 = the top of the "
                         "mechanism's documented range)")
+    if name == NONE and strength != 0:
+        raise UserError(f"--strength {strength!r}: --mechanism none is the baseline model, it has no strength; "
+                        "leave --strength out")
 
 
 def sphere_materials(cfg: dict) -> list[str]:
