@@ -11,4 +11,8 @@ simulate.py   N cached seeds of the tests the recordings need (demcal locate --c
 figures.py, locate_cli.py   the `demcal locate` command and its figures
 photograph.py simulated repose runs -> a recordings folder (a stand-in laboratory)
 decide.py     which mechanism explains the located residual (issue 16's rule, linear in the signatures)
+twin.py, twin_cli.py   `demcal twin`: recordings from YADE with a hidden mechanism, concealed
+twin_setting.py  strength S -> the mechanism's setting and the config overlay
+conceal.py    the secant loop that re-tunes a baseline parameter to hide a headline change
+instruments.py   the twin's camera (tilt, light, JPEG) and load cell + logger
 """
