@@ -145,6 +145,12 @@ def test_twin_on_a_fake_simulator_loads_conceals_and_hides_the_truth(tmp_path):
             assert word not in text, (f.name, word)
     assert Path(o.truth).is_file() and not Path(o.truth).is_relative_to(o.out)
     assert (Path(o.truth).parent / "t_work" / "overlay.yaml").is_file()
+    # the diagnosis reads it: demcal locate against the baseline's concealment runs
+    baseline = sorted(str(f) for f in (Path(o.truth).parent / "t_work" / "runs").glob("baseline-*/*/seed_*"))
+    assert len(baseline) == 4
+    assert main(["locate", "--recordings", str(o.out), "--out", str(tmp_path / "loc"), "--runs", *baseline]) == 0
+    segments = {(r["test"], r["segment"]) for r in json.loads((tmp_path / "loc" / "located.json").read_text())["rows"]}
+    assert {("pile", "crest"), ("compression", "force decay during the hold"), ("bending", "peak")} <= segments
     n_runs = len(twin_fakes.CALLS)
     make_twin(o, simulate=twin_fakes.no_simulation, log=lambda m: None)  # a rerun: every run cached
     assert len(twin_fakes.CALLS) == n_runs
