@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -69,7 +69,6 @@ class Prepared:
     work: Path
     seeds: dict
     kinds: tuple
-    notes: list = field(default_factory=list)
 
 
 def twin_seeds(seed: int, piles: int, mats: int, conceal: int) -> dict[str, list[int]]:
