@@ -259,11 +259,13 @@ def write_mats(folders: list[Path], out: Path, cfg: dict, o: TwinOptions, rng) -
 def recordings_doc(o: TwinOptions, cfg: dict, piles, mats) -> dict:
     """recordings.yaml: what a lab hands over, nothing about the model behind it."""
     photos, angles, _ = piles
+    notes = (f"{len(photos)} piles photographed at {o.mm_per_px} mm/px (tilted camera, uneven light, JPEG); "
+             "angles are the piles' geometric angles")
+    if mats is not None:
+        notes += (f"; {len(mats[0])} mats, curves logged at {1 / o.lab_dt_s:g} Hz lab time with load-cell noise of "
+                  f"{o.load_noise:.2%} of the peak")
     doc = {"source": f"demcal twin, seed {o.seed}: synthetic recordings simulated in YADE at profile {o.profile}",
-           "notes": f"{len(photos)} piles photographed at {o.mm_per_px} mm/px (tilted camera, uneven light, JPEG); "
-                    f"angles are the piles' geometric angles; curves logged at {1 / o.lab_dt_s:g} Hz lab time "
-                    f"with load-cell noise of {o.load_noise:.2%} of the peak",
-           "pile": {"photos": photos, "angle_deg": {"repeats": angles}}}
+           "notes": notes, "pile": {"photos": photos, "angle_deg": {"repeats": angles}}}
     if mats is not None:
         comp, bend, strengths = mats
         bt = cfg["bending_test"]
