@@ -56,6 +56,7 @@ def test_overlay_file_loads_as_a_config(cfg, tmp_path):
     entry = ts.mechanism_entry("hold_relaxation", 0.5, cfg)
     path = ts.write_overlay(tmp_path / "o.yaml", ts.overlay(DEFAULT_CONFIG, cfg, entry, 0.05), "test")
     loaded = load_config(path)
+    assert yaml.safe_load(path.read_text())["extends"] == "config/config.yaml"  # portable: from the repository root
     assert loaded["bending_test"]["bonds"]["force_factor"] == 0.05
     assert {"name": "hold_relaxation", "alpha": 0.3} in [
         {k: m[k] for k in ("name", "alpha")} for m in loaded["contact"]["mechanisms"] if isinstance(m, dict)]

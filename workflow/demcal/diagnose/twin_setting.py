@@ -81,7 +81,10 @@ def mechanism_entry(name: str, strength: float, cfg: dict) -> dict | None:
 def overlay(base_config: Path, cfg: dict, entry: dict | None, force_factor: float | None = None) -> dict:
     """A config that extends base_config with the entry listed and (if given) the re-tuned
     compaction-bond force_factor. Lists replace in `extends`, so the whole list is written."""
-    over: dict = {"extends": str(Path(base_config).resolve())}
+    from demcal.paths import ROOT
+    base = Path(base_config).resolve()
+    # relative to the repository root where it lies inside it (what `extends` resolves against): portable
+    over: dict = {"extends": str(base.relative_to(ROOT) if base.is_relative_to(ROOT) else base)}
     if entry is not None:
         mechs = [m for m in copy.deepcopy(cfg["contact"]["mechanisms"])
                  if (m if isinstance(m, str) else m["name"]) != entry["name"]]
