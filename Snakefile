@@ -3,6 +3,7 @@
 #   snakemake -j2                                   the default study (config/config.yaml)
 #   snakemake -j2 --configfile config/tiny.yaml     the CI-sized study
 #   snakemake -j2 reanalysis                        the paper's own tables, no simulation
+#   snakemake -j2 diagnose                          the mismatch diagnosis of config diagnosis.recordings
 #   snakemake --report results/report.html          self-contained offline report
 from snakemake.utils import min_version
 
@@ -21,6 +22,7 @@ include: "workflow/rules/bending.smk"
 include: "workflow/rules/reanalysis.smk"
 include: "workflow/rules/convergence.smk"
 include: "workflow/rules/refine.smk"
+include: "workflow/rules/diagnose.smk"
 include: "workflow/rules/simulation.smk"  # every YADE run: one rule template, after the stages it serves
 include: "workflow/rules/report.smk"
 
@@ -44,4 +46,5 @@ rule all:
         "results/reanalysis/pb_significance.csv",
         BENDING_TARGETS,
         REFINE_TARGETS,
+        DIAGNOSIS_TARGETS,
 

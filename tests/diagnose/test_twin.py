@@ -197,3 +197,28 @@ def test_cli_refusal_names_the_option(tmp_path, capsys):
     argv[argv.index("capillary_bridges")] = "nonsense"
     assert main(argv) == 2
     assert "--mechanism 'nonsense'" in capsys.readouterr().err
+
+
+def test_a_mechanism_that_cannot_act_on_the_pile_leaves_the_angle_unconcealed(tmp_path):
+    """hold_relaxation has no hold to act on in the repose test: its paired piles differ only by the
+    pour's chaos, which a secant on 2 seeds would chase to a bound; X9 stays calibrated."""
+    o = options(tmp_path, mechanism="hold_relaxation", strength=0.5, piles=2, mats=2)
+    truth = make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    assert truth["concealment"]["angle"]["done"] is False and "repose" in truth["concealment"]["angle"]["why"]
+    assert truth["retuned"]["X9"]["to"] == truth["retuned"]["X9"]["from"]
+    assert truth["concealment"]["peak"]["converged"]  # the peak is still concealed
+
+
+def test_out_of_library_wall_friction_changes_only_the_wall_pairs(cfg, tmp_path):
+    assert ts.mechanism_entry("wall_friction", 1.0, cfg) is None  # not a mechanism of the library
+    pairs = ts.outside_pairs("wall_friction", 0.5, cfg)
+    assert set(pairs) == {"RHB-steel", "RRS-steel"}
+    assert pairs["RRS-steel"]["static_friction"] == pytest.approx(0.4 + 0.5 * ts.WALL_FRICTION_SPAN)
+    merged = ts.merged_config(cfg, ts.overlay(DEFAULT_CONFIG, cfg, None, pairs=pairs))
+    assert merged["contact"]["pairs"]["RRS-steel"]["rolling_friction"] == cfg["contact"]["pairs"]["RRS-steel"]["rolling_friction"]
+    assert merged["contact"]["pairs"]["RRS-RRS"] == cfg["contact"]["pairs"]["RRS-RRS"]
+    path = ts.write_overlay(tmp_path / "o.yaml", ts.overlay(DEFAULT_CONFIG, cfg, None, pairs=pairs), "test")
+    assert load_config(path)["contact"]["pairs"]["RHB-steel"]["static_friction"] == pytest.approx(0.6)
+    o = options(tmp_path, mechanism="wall_friction", strength=0.5, piles=2, mats=2)
+    truth = make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    assert truth["outside_library"] and truth["pairs_changed"] == pairs and truth["main_parameter"] is None

@@ -18,6 +18,7 @@ SUBCOMMANDS = {
     "bending": ("demcal.sim.bending_cli", "compress a substrate mat and break it in 3-point bending"),
     "locate": ("demcal.diagnose.locate_cli", "compare simulated runs with recordings: where the misfit exceeds noise"),
     "signatures": ("demcal.diagnose.signatures_cli", "measure what each candidate mechanism moves, against the seed noise"),
+    "diagnose": ("demcal.diagnose.diagnose_cli", "locate a mismatch, name the physics left out, refit it and re-simulate"),
     "twin": ("demcal.diagnose.twin_cli", "recordings from YADE with a hidden, concealed mechanism (truth kept apart)"),
 }
 

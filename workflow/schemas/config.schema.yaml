@@ -489,6 +489,33 @@ properties:
       max_seeds: {type: integer, minimum: 2, default: 60, description: seeds of one setting at most}
       seed_base: {$ref: "#/$defs/seed", default: 5000, description: "the refine seeds are seed_base + 1, + 2, ..."}
 
+  diagnosis:
+    description: >-
+      the mismatch diagnosis (docs/diagnosis.md, "Diagnosing"): `snakemake -j2 diagnose` compares the
+      calibrated model with the recordings folder named here and writes results/diagnosis/; part of
+      the default target when `recordings` is set
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      recordings: {type: [string, "null"], default: null, description: "recordings folder (recordings.yaml; docs/recordings.md), relative to the repository root"}
+      seeds: {type: integer, minimum: 2, default: 3, description: simulated seeds per setting}
+      seed_base: {$ref: "#/$defs/seed", default: 101, description: "the diagnosis' seeds are seed_base, + 1, ... (apart from the calibration's)"}
+      mechanisms:
+        type: [array, "null"]
+        items: {enum: [particle_shape, agglomerates, consolidation_adhesion, capillary_bridges, hold_relaxation, compaction_bonds]}
+        minItems: 1
+        uniqueItems: true
+        default: null
+        description: candidate mechanisms (null = the whole library)
+      parameters:
+        type: [array, "null"]
+        items: {type: string}
+        minItems: 1
+        default: null
+        description: baseline parameters the diagnosis may re-tune (null = the response-surface factors and force_factor)
+      refit_steps: {type: integer, minimum: 1, default: 2, description: re-simulated refit steps at most}
+
   verification:
     type: object
     additionalProperties: false

@@ -12,6 +12,9 @@ figures.py, locate_cli.py   the `demcal locate` command and its figures
 photograph.py simulated repose runs -> a recordings folder (a stand-in laboratory)
 decide.py     which mechanism explains the located residual (issue 16's rule, linear in the signatures)
 signatures.py, signatures_cli.py   each mechanism's paired effect per segment, cached (`demcal signatures`)
+baseline.py   the calibrated parameters a diagnosis may re-tune, coded, and their bounds
+evidence.py   located rows -> the residual, noise, sensitivity and signature vectors decide.py weighs
+diagnosis.py, diagnose_cli.py   `demcal diagnose`: locate -> weigh -> decide -> refit (re-simulated) -> write
 twin.py, twin_cli.py   `demcal twin`: recordings from YADE with a hidden mechanism, concealed
 twin_setting.py  strength S -> the mechanism's setting and the config overlay
 conceal.py    the secant loop that re-tunes a baseline parameter to hide a headline change

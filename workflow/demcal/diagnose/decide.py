@@ -13,8 +13,8 @@ bounds (scipy.optimize.lsq_linear); chi2 = sum(((r - J a - s b)/se)^2).
 The rule, fixed before any twin was diagnosed (docs/diagnosis.md, "Deciding"):
 1. **No structural mismatch** when the residuals are within noise before anything is refitted
    (chi2 of r below the chi2(n) (1 - alpha) quantile), or when the baseline parameters alone absorb
-   them (chi2 after refitting a below that quantile at n - p degrees of freedom): then it is a
-   parameter error, re-calibrate, and `mechanism` is null.
+   them (chi2 after refitting a below that quantile at max(n - p, 1) degrees of freedom): then it is
+   a parameter error, re-calibrate, and `mechanism` is null (with n <= p always, and said so).
 2. Each candidate scores dAIC = chi2_baseline - chi2_m - 2 (one more parameter, its strength).
 3. A candidate is **accepted** only if dAIC >= `AIC_GAIN` (10: "essentially no support" left for the
    model without it, Burnham & Anderson 2002, sec. 2.6), at least `FLAGGED_SHARE` (half) of its chi2
@@ -27,8 +27,8 @@ The rule, fixed before any twin was diagnosed (docs/diagnosis.md, "Deciding"):
    segment that separates their signatures most (in units of its noise), i.e. the recording to take.
 5. Accepted none while rule 1 did not hold: **unexplained** (a mismatch no mechanism in the library
    explains).
-The refit here is linear in the signatures; the answer is to be confirmed by re-simulating at the
-refitted setting (issue 16, deliverable 1), which this module does not do.
+The refit here is linear in the signatures; demcal.diagnose.diagnosis confirms it by re-simulating
+at the refitted setting.
 """
 from __future__ import annotations
 
@@ -62,6 +62,8 @@ class Candidate:
     d_aic: float
     flagged_share: float        # share of the chi2 gain inside the flagged segments
     held_out_gain: float | None  # chi2 drop on the held-out test (None: no held-out test given)
+    held_out_chi2: float | None  # its prediction chi2 (noise + refit uncertainty) ...
+    held_out_limit: float | None  # ... and the chi2(n_held) (1 - alpha) quantile it must stay under
     accepted: bool
     why: str
 
@@ -122,11 +124,13 @@ def decide(residual, se, names, *, baseline_sensitivity, baseline_lower, baselin
         return Decision(NO_MISMATCH, None, before.chi2, base,
                         summary=f"No structural mismatch: the {n} segment residuals are within noise "
                                 f"(chi2 {before.chi2:.1f} on {n} df, p = {stats.chi2.sf(before.chi2, n):.3g}).")
-    if n > p and base.chi2 <= stats.chi2.ppf(1 - alpha, n - p):
+    if base.chi2 <= stats.chi2.ppf(1 - alpha, max(n - p, 1)):
+        few = (f" With {n} segment(s) and {p} re-tunable parameters the recordings cannot tell a missing "
+               "mechanism from a parameter error at all: record more (curves, photos)." if n <= p else "")
         return Decision(PARAMETER_ERROR, None, before.chi2, base,
-                        summary=f"No structural mismatch: re-tuning the baseline parameters absorbs the "
-                                f"misfit (chi2 {before.chi2:.1f} -> {base.chi2:.1f} on {n - p} df): a parameter "
-                                f"error, re-calibrate.")
+                        summary=f"No structural mismatch shown: re-tuning the baseline parameters absorbs the "
+                                f"misfit (chi2 {before.chi2:.1f} -> {base.chi2:.1f} on {max(n - p, 1)} df): a "
+                                f"parameter error, re-calibrate.{few}")
     held = None if held_out is None else np.asarray(held_out, bool)
     cands = [_candidate(m, np.asarray(s, float), r, se, J, baseline_lower, baseline_upper, base, flagged, held, alpha)
              for m, s in signatures.items()]
@@ -164,7 +168,7 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
     gain = base.contributions - fit.contributions
     total = float(gain.sum())
     share = float(gain[flagged].sum() / total) if total > 0 else 0.0
-    held_gain, held_ok = None, True
+    held_gain, held_ok, chi2_held, limit = None, True, None, None
     if held is not None and held.any() and (~held).any():
         keep = ~held
         b0 = _fit(r[keep], se[keep], J[keep], lower, upper)
@@ -174,7 +178,8 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
         held_gain = float(((pred0 / se[held]) ** 2).sum() - ((pred1 / se[held]) ** 2).sum())
         X = np.column_stack([J, s])
         chi2_held = _prediction_chi2(pred1, se[held], X[keep] / se[keep, None], X[held])
-        held_ok = held_gain > 0 or chi2_held <= stats.chi2.ppf(1 - alpha, int(held.sum()))
+        limit = float(stats.chi2.ppf(1 - alpha, int(held.sum())))
+        held_ok = held_gain > 0 or chi2_held <= limit
     reasons = []
     if d_aic < AIC_GAIN:
         reasons.append(f"dAIC {d_aic:.1f} < {AIC_GAIN:g}")
@@ -183,8 +188,21 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
     if not held_ok:
         reasons.append(f"it predicts the held-out test worse than the baseline ({-held_gain:+.1f} chi2) "
                        f"and outside its noise (prediction chi2 {chi2_held:.1f})")
-    return Candidate(name, fit, d_aic, share, held_gain, not reasons,
+    return Candidate(name, fit, d_aic, share, held_gain, chi2_held, limit, not reasons,
                      "; ".join(reasons) if reasons else "passes every criterion")
+
+
+def standard_errors(se, J, s=None) -> np.ndarray:
+    """Standard errors of the fitted coded steps (baseline parameters, then the strength when s is
+    given) from the unbounded weighted least-squares covariance (X'WX)^-1: the refit's intervals."""
+    se = np.asarray(se, float)
+    X = np.asarray(J, float).reshape(se.size, -1)
+    if s is not None:
+        X = np.column_stack([X, np.asarray(s, float)])
+    cov = np.linalg.pinv((X / se[:, None]).T @ (X / se[:, None]))
+    out = np.sqrt(np.clip(np.diag(cov), 0, None))
+    out[~(np.abs(X) > 0).any(axis=0)] = np.inf  # a column that moves nothing: not identified, not exact
+    return out
 
 
 def _prediction_chi2(e, se_held, X_fit_weighted, X_held) -> float:

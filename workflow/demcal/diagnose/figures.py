@@ -7,6 +7,8 @@ curves_figure   compression force against time and bending stress against displa
                 seed and replicate; a flagged segment's name in red in the panel title
 scalars_figure  one panel per scalar segment: the seeds as dots, the recorded mean (and its sd
                 when known)
+misfit_figure   per segment, the squared standardised residual before and after a diagnosis'
+                refit (flagged segments in red): where the refitted mechanism removed the misfit
 """
 from __future__ import annotations
 
@@ -112,4 +114,32 @@ def scalars_figure(segments, rows: list[dict], path: Path) -> Path:
                      fontsize=10)
         ax.set_ylabel(seg.unit)
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2))  # below: never over a seed
+    return _save(fig, path)
+
+
+def misfit_figure(before: dict, after: dict | None, path: Path) -> Path:
+    """before/after: demcal.diagnose.evidence.misfit dicts (per_segment z^2); after None: the
+    baseline's bars only (nothing was refitted)."""
+    names = list(before["per_segment"])
+    flagged = set(before.get("flagged_names", []))
+    b = np.array([before["per_segment"][n] for n in names])
+    y = np.arange(len(names))
+    fig, ax = plt.subplots(figsize=(7.5, 0.32 * len(names) + 1.6))
+    ax.barh(y + 0.2, b, height=0.4, color="0.6", label=f"calibrated baseline (flagged {before['flagged']:.1f}, "
+                                                       f"all {before['overall']:.1f})")
+    if after is not None:
+        a = np.array([after["per_segment"].get(n, np.nan) for n in names])
+        ax.barh(y - 0.2, a, height=0.4, color=SIM, label=f"after refit of {after.get('mechanism', '?')} "
+                                                          f"(flagged {after['flagged']:.1f}, all {after['overall']:.1f})")
+    else:
+        ax.set_title("nothing refitted: the baseline's misfit per segment", fontsize=9)
+    ax.set_yticks(y, names, fontsize=7)
+    for tick, n in zip(ax.get_yticklabels(), names):
+        if n in flagged:
+            tick.set_color(FLAG)
+    ax.set_xscale("symlog", linthresh=1.0)
+    ax.axvline(1.0, color="0.3", lw=0.8, ls=":")
+    ax.invert_yaxis()
+    ax.set_xlabel("squared standardised residual ((recorded - simulated) / se)^2; ~1 is noise")
+    ax.legend(fontsize=7, loc="lower right")
     return _save(fig, path)

@@ -118,21 +118,12 @@ def _write_outputs(out: Path, rows, text, built, rec, repose, bending) -> list[P
     return figs
 
 
-def run(args) -> int:
+def located(rec, folders: dict[str, list[Path]], *, alpha: float = 0.05, log=print):
+    """(rows, summary sentences, Built, repose runs, bending runs) of the recordings against these
+    run folders: the simulated piles rendered at the photos' pixel size, every segment tested."""
     from demcal.diagnose.build import build_segments, check_runs
     from demcal.diagnose.locate import locate, summary
-    from demcal.diagnose.simulate import stderr_log as log
     from demcal.diagnose.simulated import load_bending_run, load_repose_run
-    from demcal.recordings.load import load_recordings
-
-    _check_mode(args)
-    log(f"reading recordings {args.recordings}")
-    rec = load_recordings(args.recordings)  # every bad recording refused here, before any simulation
-    log("recorded: " + "; ".join(rec.what()))
-    if args.runs is not None:
-        folders = _given_runs(args.runs, log)
-    else:
-        folders = _simulated_runs(args, rec, log)
     check_runs(rec, len(folders.get("repose", [])), len(folders.get("bending", [])))
     px = _photo_pixel_size(rec)
     log("measuring the simulated runs" + (f" (piles rendered at {px * 1e3:.3g} mm/px, the photos' scale)" if px else ""))
@@ -144,16 +135,35 @@ def run(args) -> int:
     for c in built.cautions:
         log(f"caution: {c}")
     log(f"testing {len(built.segments)} segments")
-    rows = locate(built.segments, alpha=args.alpha)
-    text = summary(rows)
-    out = Path(args.out)
-    figs = _write_outputs(out, rows, text, built, rec, repose, bending)
-    log(f"wrote {out / 'located.json'}, located.csv, summary.txt, " + ", ".join(f.name for f in figs))
+    rows = locate(built.segments, alpha=alpha)
+    return rows, summary(rows), built, repose, bending
+
+
+def print_rows(rows, text, built) -> None:
     for r in rows:
         print(f"{r['test']:<12} {r['segment']:<28} {r['test_kind']:<22} stat {r['statistic']:>8.3g}  "
               f"p {r['p_value']:.3g}  p_adj {r['p_adjusted']:.3g}  {'FLAGGED' if r['flagged'] else '-':<7} "
               f"{r['direction']}")
     print("\n".join(text + [f"Caution: {c}." for c in built.cautions]))
+
+
+def run(args) -> int:
+    from demcal.diagnose.simulate import stderr_log as log
+    from demcal.recordings.load import load_recordings
+
+    _check_mode(args)
+    log(f"reading recordings {args.recordings}")
+    rec = load_recordings(args.recordings)  # every bad recording refused here, before any simulation
+    log("recorded: " + "; ".join(rec.what()))
+    if args.runs is not None:
+        folders = _given_runs(args.runs, log)
+    else:
+        folders = _simulated_runs(args, rec, log)
+    rows, text, built, repose, bending = located(rec, folders, alpha=args.alpha, log=log)
+    out = Path(args.out)
+    figs = _write_outputs(out, rows, text, built, rec, repose, bending)
+    log(f"wrote {out / 'located.json'}, located.csv, summary.txt, " + ", ".join(f.name for f in figs))
+    print_rows(rows, text, built)
     return 0
 
 

@@ -168,28 +168,42 @@ def wall_seconds(out: Path, mechanism: str, kind: str, base_cfg, profile, levels
     return json.loads(path.read_text()).get("wall_s", {}) if path.is_file() else {}
 
 
-def measure(mechanism: str, base_cfg: dict, profile: str, levels: dict, seed_list, out: Path, *,
-            tests=None, simulate: bool = True, log=print) -> list[dict]:
-    """The signature rows of one mechanism on each test it acts on (or those of `tests`): read from
-    DIR/signatures when cached, else measured from its runs, which are simulated when missing
-    (without `simulate`, a test whose runs are not all there is left out)."""
-    from demcal.diagnose.simulate import ensure_runs, plan
-    from demcal.files import write_json_atomic
+def batches(mechanism: str, base_cfg: dict, profile: str, levels: dict, seed_list, out: Path, *, tests=None):
+    """{kind: [(plan, cfg, levels)] for the off and on sides} of each test whose signature is not
+    cached yet (cache folders checked here: refusals come before any run)."""
+    from demcal.diagnose.simulate import plan
     st = SETTINGS[mechanism]
     cfg = mechanism_config(base_cfg, st.entry)
+    todo = {}
+    for kind in [t for t in st.tests if tests is None or t in tests]:
+        if signature_file(out, mechanism, kind, base_cfg, profile, levels, seed_list).is_file():
+            continue
+        todo[kind] = [(plan([kind], c, profile, list(seed_list), levels, run_cache(out, kind, label, c, profile, levels, e)),
+                       c, levels) for label, c, e in (("off", base_cfg, None), (mechanism, cfg, st.entry))]
+    return todo
+
+
+def measure(mechanism: str, base_cfg: dict, profile: str, levels: dict, seed_list, out: Path, *,
+            tests=None, simulate: bool = True, log=print, jobs: int = 1, simulator=None) -> list[dict]:
+    """The signature rows of one mechanism on each test it acts on (or those of `tests`): read from
+    DIR/signatures when cached, else measured from its runs, which are simulated when missing
+    (without `simulate`, a test whose runs are not all there is left out). jobs: runs at a time;
+    simulator: demcal.diagnose.simulate.ensure_runs' `simulate` (a fake in tests)."""
+    from demcal.diagnose.simulate import ensure_batches
+    from demcal.files import write_json_atomic
+    st = SETTINGS[mechanism]
+    todo = batches(mechanism, base_cfg, profile, levels, seed_list, out, tests=tests)
     rows = []
     for kind in [t for t in st.tests if tests is None or t in tests]:
         path = signature_file(out, mechanism, kind, base_cfg, profile, levels, seed_list)
-        if path.is_file():
+        if kind not in todo:
             log(f"{mechanism} {kind}: cached in {path}")
             rows += json.loads(path.read_text())["rows"]
             continue
-        plans = [(c, plan([kind], c, profile, list(seed_list), levels, run_cache(out, kind, label, c, profile, levels, e)))
-                 for label, c, e in (("off", base_cfg, None), (mechanism, cfg, st.entry))]  # refusals first
-        if not simulate and not all(cached for _, p in plans for *_, cached in p):
+        if not simulate and not all(cached for p, _, _ in todo[kind] for *_, cached in p):
             log(f"{mechanism} {kind}: runs missing, left out (no simulation asked for)")
             continue
-        sides = [ensure_runs(p, c, profile, levels, log=log)[kind] for c, p in plans]
+        sides = [b[kind] for b in ensure_batches(todo[kind], profile, log=log, jobs=jobs, simulate=simulator)]
         new = signature_rows(mechanism, kind, *sides)
         path.parent.mkdir(parents=True, exist_ok=True)
         write_json_atomic(path, {"mechanism": mechanism, "test": kind, "setting": st.entry, "parameter": st.parameter,

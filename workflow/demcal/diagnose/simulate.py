@@ -65,25 +65,56 @@ def plan(kinds, cfg: dict, profile: str, seed_list: list[int], levels: dict, cac
 
 
 def ensure_runs(runs_plan, cfg: dict, profile: str, levels: dict, *, log=print,
-                simulate=None) -> dict[str, list[Path]]:
-    """Simulate what the plan lacks, one run at a time; {kind: [folder per seed]}.
-    simulate(kind) -> run function: the YADE runs by default (a test may give a fake)."""
+                simulate=None, jobs: int = 1) -> dict[str, list[Path]]:
+    """Simulate what the plan lacks; {kind: [folder per seed]}. simulate(kind) -> run function:
+    the YADE runs by default (a test may give a fake). jobs: runs at a time (ensure_batches)."""
+    return ensure_batches([(runs_plan, cfg, levels)], profile, log=log, simulate=simulate, jobs=jobs)[0]
+
+
+def ensure_batches(batches, profile: str, *, log=print, simulate=None, jobs: int = 1) -> list[dict[str, list[Path]]]:
+    """Several plans, each with its own config and levels [(plan, cfg, levels)], run together
+    `jobs` at a time (each YADE run is its own one-thread process: 2 jobs fill a 2-core machine);
+    one {kind: [folder per seed]} per batch. A failed run fails the call once the runs already
+    started have ended; those, and every finished run, are kept."""
+    from concurrent.futures import ThreadPoolExecutor
     from demcal.sim.yade_runner import SimulationError
-    todo = sum(not c for *_, c in runs_plan)
-    out: dict[str, list[Path]] = {}
-    for kind, s, folder, _, is_cached in runs_plan:
-        out.setdefault(kind, []).append(folder)
-        if is_cached:
-            log(f"{kind} seed {s}: cached in {folder}")
-            continue
-        log(f"{kind} seed {s}: simulating ({todo} run(s) left, this one included)")
+    outs, todo = [], []
+    for runs_plan, cfg, levels in batches:
+        out: dict[str, list[Path]] = {}
+        for kind, s, folder, _, is_cached in runs_plan:
+            out.setdefault(kind, []).append(folder)
+            if is_cached:
+                log(f"{kind} seed {s}: cached in {folder}")
+            else:
+                todo.append((kind, s, folder, cfg, levels))
+        outs.append(out)
+    left = [len(todo)]
+
+    def one(item):
+        kind, s, folder, cfg, levels = item
+        log(f"{kind} seed {s}: simulating in {folder} ({left[0]} run(s) of this batch not yet done)")
         try:
             (simulate or _simulate)(kind)(cfg, profile, s, levels, folder)
         except SimulationError as exc:
-            raise UserError(f"{kind} seed {s} failed ({exc}); its log is in {folder / 'yade'}") from None
-        todo -= 1
-    return out
+            return f"{kind} seed {s} failed ({exc}); its log is in {folder / 'yade'}"
+        left[0] -= 1
+        return None
+
+    errors: list = []
+    if jobs <= 1 or len(todo) <= 1:
+        for item in todo:
+            errors.append(one(item))
+            if errors[-1]:
+                break
+    else:
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            errors = list(pool.map(one, todo))
+    failed = [e for e in errors if e]
+    if failed:
+        raise UserError(failed[0] + (f" (and {len(failed) - 1} more)" if len(failed) > 1 else ""))
+    return outs
 
 
 def stderr_log(msg: str) -> None:
-    print(f"demcal locate: {msg}", file=sys.stderr, flush=True)
+    sys.stderr.write(f"demcal locate: {msg}\n")  # one write: runs log from 2 threads
+    sys.stderr.flush()

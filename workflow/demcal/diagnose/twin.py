@@ -58,6 +58,7 @@ class TwinOptions:
     lab_dt_s: float = 0.1  # a 10 Hz logger
     load_noise: float = 0.005  # of the curve's peak
     work: Path | None = None
+    jobs: int = 1  # runs at a time
 
 
 @dataclass
@@ -66,6 +67,7 @@ class Prepared:
     base_config: Path
     levels: dict
     entry: dict | None
+    pairs: dict | None  # an out-of-library effect's pair changes (twin_setting.OUTSIDE)
     work: Path
     seeds: dict
     kinds: tuple
@@ -130,20 +132,21 @@ def prepare(o: TwinOptions) -> Prepared:
     if o.bending:
         bending_profile(cfg, o.profile)
     entry = ts.mechanism_entry(o.mechanism, o.strength, cfg)
-    ts.merged_config(cfg, ts.overlay(base_config, cfg, entry))  # the setting must pass the schema
-    if o.conceal and entry is not None and ANGLE_FACTOR not in cfg.get("factors", {}):
+    pairs = ts.outside_pairs(o.mechanism, o.strength, cfg)
+    ts.merged_config(cfg, ts.overlay(base_config, cfg, entry, pairs=pairs))  # the setting must pass the schema
+    if o.conceal and (entry is not None or pairs is not None) and ANGLE_FACTOR not in cfg.get("factors", {}):
         raise UserError(f"--config {base_config}: no factor {ANGLE_FACTOR} to re-tune the angle with; "
                         "give --no-conceal or a study with it")
     seeds = twin_seeds(o.seed, o.piles, o.mats, o.conceal_seeds)
-    return Prepared(cfg, base_config, levels, entry, work, seeds, kinds)
+    return Prepared(cfg, base_config, levels, entry, pairs, work, seeds, kinds)
 
 
 class Runs:
     """Cached runs of one setting in WORK/runs/<label>-<key>/<kind>/seed_S; key: the run parameters
     less the seed, so a changed config or level gets its own folder and a rerun reuses its runs."""
 
-    def __init__(self, work: Path, profile: str, log, simulate=None):
-        self.work, self.profile, self.log, self.simulate = Path(work), profile, log, simulate
+    def __init__(self, work: Path, profile: str, log, simulate=None, jobs: int = 1):
+        self.work, self.profile, self.log, self.simulate, self.jobs = Path(work), profile, log, simulate, jobs
 
     def folders(self, kind: str, cfg: dict, levels: dict, seeds: list[int], label: str) -> list[Path]:
         from demcal.diagnose.simulate import _params, ensure_runs, plan
@@ -151,7 +154,8 @@ class Runs:
         key = text_hash(json.dumps(params, sort_keys=True, default=str))
         cache = self.work / "runs" / f"{label}-{key}"
         todo = plan([kind], cfg, self.profile, seeds, levels, cache)
-        return ensure_runs(todo, cfg, self.profile, levels, log=self.log, simulate=self.simulate)[kind]
+        return ensure_runs(todo, cfg, self.profile, levels, log=self.log, simulate=self.simulate,
+                           jobs=self.jobs)[kind]
 
 
 def headline(kind: str, folders: list[Path]) -> np.ndarray:
@@ -177,11 +181,16 @@ def conceal(o: TwinOptions, p: Prepared, runs: Runs, log) -> tuple[dict, float, 
     levels, cfg = dict(p.levels), p.cfg
     ff0 = float(cfg["bending_test"]["bonds"]["force_factor"])
     record: dict = {}
-    if not o.conceal or p.entry is None:
+    if not o.conceal or (p.entry is None and p.pairs is None):
         why = "--no-conceal" if not o.conceal else "the baseline model: nothing to conceal"
         return levels, ff0, {"done": False, "why": why}
     s = p.seeds["conceal"]
-    twin_cfg = ts.merged_config(cfg, ts.overlay(p.base_config, cfg, p.entry))
+    twin_cfg = ts.merged_config(cfg, ts.overlay(p.base_config, cfg, p.entry, pairs=p.pairs))
+    if "repose" not in acts_on(o.mechanism):
+        # nothing to hide: paired piles differ only by the pour's chaos (a changed engine list), and a
+        # secant on 2 seeds of chaos walks X9 to a bound (seen 2026-12-16 with hold_relaxation: 0.544 -> 0.7)
+        record["angle"] = {"done": False, "why": f"{o.mechanism} does not act on the repose test: nothing to conceal"}
+        return _conceal_peak(o, p, runs, log, levels, record)
     f = cfg["factors"][ANGLE_FACTOR]
     x0 = float(levels.get(ANGLE_FACTOR, cfg["contact"]["pairs"][f["pair"]][f["parameter"]]))
     base_angle = headline("repose", runs.folders("repose", cfg, levels, s, "baseline"))
@@ -198,13 +207,27 @@ def conceal(o: TwinOptions, p: Prepared, runs: Runs, log) -> tuple[dict, float, 
     levels[ANGLE_FACTOR] = ang.x
     record["angle"] = {**ang.to_dict(), "baseline": summary_of(base_angle), "unit": "deg",
                        "prior_slope_per_unit": ANGLE_PRIOR_SLOPE, "floor": ANGLE_FLOOR_DEG}
+    return _conceal_peak(o, p, runs, log, levels, record)
+
+
+def acts_on(mechanism: str) -> tuple[str, ...]:
+    """The tests a mechanism can change (its signature's tests, demcal.diagnose.signatures; an
+    out-of-library wall change acts on both)."""
+    from demcal.diagnose.signatures import SETTINGS
+    return SETTINGS[mechanism].tests if mechanism in SETTINGS else ("repose", "bending")
+
+
+def _conceal_peak(o: TwinOptions, p: Prepared, runs: Runs, log, levels: dict, record: dict):
+    from demcal.diagnose.conceal import secant_conceal
+    cfg, s = p.cfg, p.seeds["conceal"]
+    ff0 = float(cfg["bending_test"]["bonds"]["force_factor"])
     if "bending" not in p.kinds:
         record["peak"] = {"done": False, "why": "--no-bending"}
         return levels, ff0, record
     base_peak = headline("bending", runs.folders("bending", cfg, p.levels, s, "baseline"))
 
     def peak_gap(ff):
-        c = ts.merged_config(cfg, ts.overlay(p.base_config, cfg, p.entry, ff))
+        c = ts.merged_config(cfg, ts.overlay(p.base_config, cfg, p.entry, ff, pairs=p.pairs))
         return paired_gap(headline("bending", runs.folders("bending", c, levels, s, "twin")), base_peak)
 
     log(f"concealing the bending peak with bending_test.bonds.force_factor (baseline {base_peak.mean():.0f} Pa)")
@@ -295,11 +318,11 @@ def make_twin(o: TwinOptions, *, simulate=None, log=print) -> dict:
     from demcal.recordings.load import FILE_NAME, load_recordings
     t0 = time.time()
     p = prepare(o)
-    runs = Runs(p.work, o.profile, log, simulate)
+    runs = Runs(p.work, o.profile, log, simulate, o.jobs)
     log(f"mechanism hidden, seeds {p.seeds}; runs in {p.work}")
     levels, ff, record = conceal(o, p, runs, log)
     over = ts.overlay(p.base_config, p.cfg, p.entry, ff if o.bending and ff != p.cfg["bending_test"]["bonds"]["force_factor"]
-                      else None)
+                      else None, pairs=p.pairs)
     twin_cfg = ts.merged_config(p.cfg, over)
     p.work.mkdir(parents=True, exist_ok=True)
     overlay_path = ts.write_overlay(p.work / "overlay.yaml", over, "demcal twin: the hidden model, re-tuned")
@@ -319,7 +342,8 @@ def make_twin(o: TwinOptions, *, simulate=None, log=print) -> dict:
     recorded = {"angle_deg": summary_of(piles[1]), **({"strength_Pa": summary_of(mats[2])} if mats else {})}
     truth = {
         "mechanism": o.mechanism, "strength": o.strength, "entry": p.entry,
-        "main_parameter": None if o.mechanism == ts.NONE else {
+        "outside_library": o.mechanism in ts.OUTSIDE, "pairs_changed": p.pairs,
+        "main_parameter": None if o.mechanism == ts.NONE or o.mechanism in ts.OUTSIDE else {
             "name": ts.MAIN[o.mechanism].parameter, "off": ts.MAIN[o.mechanism].off,
             "documented_range": list(ts.documented_range(o.mechanism)),
             "value": ts.main_value(o.mechanism, o.strength), "others": ts.MAIN[o.mechanism].why},

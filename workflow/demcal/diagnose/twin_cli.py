@@ -35,6 +35,7 @@ def add_arguments(p):
     p.add_argument("--max-steps", type=int, default=4, help="re-tuned values tried per headline at most (default 4)")
     p.add_argument("--mm-per-px", type=float, default=0.25, help="photo scale (default 0.25 mm/px)")
     p.add_argument("--lab-dt", type=float, default=0.1, help="logger interval in lab seconds (default 0.1: 10 Hz)")
+    p.add_argument("--jobs", type=int, default=1, help="simulations at a time (default 1; 2 on a 2-core machine)")
     p.add_argument("--load-noise", type=float, default=0.005, help="load-cell noise, share of the peak (default 0.005)")
 
 
@@ -52,11 +53,12 @@ def options(args):
                        piles=args.piles, mats=args.mats, bending=not args.no_bending, conceal=not args.no_conceal,
                        conceal_seeds=args.conceal_seeds, max_steps=args.max_steps, mm_per_px=args.mm_per_px,
                        lab_dt_s=args.lab_dt, load_noise=args.load_noise,
-                       work=Path(args.work) if args.work else None)
+                       work=Path(args.work) if args.work else None, jobs=args.jobs)
 
 
 def log(msg: str) -> None:
-    print(f"demcal twin: {msg}", file=sys.stderr, flush=True)
+    sys.stderr.write(f"demcal twin: {msg}\n")  # one write: runs log from 2 threads
+    sys.stderr.flush()
 
 
 def run(args) -> int:

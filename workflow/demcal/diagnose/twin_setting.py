@@ -34,8 +34,15 @@ MAIN = {
     "particle_shape": Main("aspect_ratio", 1.0, "spheres stay spheres (every sphere particle material)"),
     "agglomerates": Main("lump_fraction", 0.0, "no lumps (lumps of 4, 10 mN bonds)"),
 }
+# Effects outside the diagnosis' library, for the twins that check it says "unexplained" rather
+# than a wrong name: strength S moves calibrated pair properties, not a mechanism.
+OUTSIDE = {
+    "wall_friction": Main("static_friction", 0.0, "static friction of every particle-wall pair up by S x 0.4 "
+                          "(0.4 -> 0.8 at S = 1): the steel cylinder, floor and mould grip harder"),
+}
+WALL_FRICTION_SPAN = 0.4
 NONE = "none"
-NAMES = (*MAIN, NONE)
+NAMES = (*MAIN, *OUTSIDE, NONE)
 
 
 def documented_range(name: str) -> tuple[float, float]:
@@ -68,9 +75,24 @@ def sphere_materials(cfg: dict) -> list[str]:
     return sorted(n for n, p in cfg["particles"].items() if p["shape"] == "sphere")
 
 
+def wall_pairs(cfg: dict) -> list[str]:
+    walls = {n for n, m in cfg["materials"].items() if m.get("role") == "wall"}
+    return sorted(p for p in cfg["contact"]["pairs"] if set(p.split("-")) & walls)
+
+
+def outside_pairs(name: str, strength: float, cfg: dict) -> dict | None:
+    """contact.pairs changes of an out-of-library effect at this strength (None for the others)."""
+    if name not in OUTSIDE or strength == 0:
+        return None
+    pairs = cfg["contact"]["pairs"]
+    return {p: {"static_friction": float(pairs[p]["static_friction"]) + float(strength) * WALL_FRICTION_SPAN}
+            for p in wall_pairs(cfg)}
+
+
 def mechanism_entry(name: str, strength: float, cfg: dict) -> dict | None:
-    """The contact.mechanisms entry at this strength; None when the model is the baseline."""
-    if name == NONE or strength == 0:
+    """The contact.mechanisms entry at this strength; None when the model is the baseline (or the
+    effect is outside the library: outside_pairs)."""
+    if name == NONE or name in OUTSIDE or strength == 0:
         return None
     value = main_value(name, strength)
     if name == "particle_shape":
@@ -78,7 +100,8 @@ def mechanism_entry(name: str, strength: float, cfg: dict) -> dict | None:
     return {"name": name, MAIN[name].parameter: value}
 
 
-def overlay(base_config: Path, cfg: dict, entry: dict | None, force_factor: float | None = None) -> dict:
+def overlay(base_config: Path, cfg: dict, entry: dict | None, force_factor: float | None = None,
+            pairs: dict | None = None) -> dict:
     """A config that extends base_config with the entry listed and (if given) the re-tuned
     compaction-bond force_factor. Lists replace in `extends`, so the whole list is written."""
     from demcal.paths import ROOT
@@ -89,6 +112,8 @@ def overlay(base_config: Path, cfg: dict, entry: dict | None, force_factor: floa
         mechs = [m for m in copy.deepcopy(cfg["contact"]["mechanisms"])
                  if (m if isinstance(m, str) else m["name"]) != entry["name"]]
         over["contact"] = {"mechanisms": mechs + [copy.deepcopy(entry)]}
+    if pairs:
+        over.setdefault("contact", {})["pairs"] = pairs  # merged key by key into the calibrated pairs
     if force_factor is not None:
         over["bending_test"] = {"bonds": {"force_factor": float(force_factor)}}
     return over

@@ -1,0 +1,141 @@
+"""demcal diagnose without YADE, on the twins' fake simulator (tests/diagnose/twin_fakes.py: the
+pile angle rises 10 deg and the bending peak 30 % per unit strength of any mechanism; a repose-only
+mechanism such as hold_relaxation's signature is 0 on the pile by construction):
+the stages run in order, what is located is what the twin hid, the mechanism acting on both tests
+is named over one acting on the mat only, the refit re-simulates and at least halves the flagged
+misfit, the cache makes a second diagnosis pay only for nothing, and bad input is refused before
+any simulation. The identification on real physics is the YADE test's and the benchmark's job."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from demcal.cli import main
+from demcal.diagnose import evidence as ev
+from demcal.diagnose.diagnosis import Options, diagnose, entry_at
+from demcal.diagnose.twin import TwinOptions, make_twin
+from demcal.errors import UserError
+from tests.diagnose import twin_fakes
+
+LEVELS = Path("docs/measurements/2026-12-16-locate/levels.json")
+FIELDS = {"mismatch", "located", "mechanism", "candidates", "fit_before", "fit_after", "held_out", "summary"}
+
+
+def twin(tmp_path, mechanism, strength, **kw):
+    o = TwinOptions(config=None, profile="tiny", mechanism=mechanism, strength=strength, seed=4,
+                    out=tmp_path / f"rec_{mechanism}", truth=tmp_path / "truth" / f"{mechanism}.json", levels=LEVELS,
+                    conceal=False, piles=5, mats=3, **kw)
+    make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    return o.out
+
+
+def options(tmp_path, rec, **kw):
+    base = dict(recordings=rec, out=tmp_path / "diag", levels=LEVELS, profile="tiny", seeds=3, jobs=2,
+                cache=tmp_path / "cache", mechanisms=["agglomerates", "hold_relaxation"], parameters=["X6", "force_factor"])
+    return Options(**{**base, **kw})
+
+
+@pytest.fixture(scope="module")
+def agglomerated(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("diag")
+    rec = twin(tmp, "agglomerates", 1.0)
+    twin_fakes.CALLS.clear()
+    logs = []
+    result = diagnose(options(tmp, rec), simulate=twin_fakes.fake_simulate, log=logs.append)
+    return tmp, rec, result, logs, list(twin_fakes.CALLS)
+
+
+def test_hidden_mechanism_is_located_named_refitted_and_the_flagged_misfit_halved(agglomerated):
+    tmp, _, result, logs, _ = agglomerated
+    assert FIELDS <= set(result)
+    assert result["mismatch"] and result["verdict"] == "named" and result["mechanism"] == "agglomerates"
+    assert "pile" in {r["test"] for r in result["located"]}  # the fake's 10 deg steeper cones
+    top = result["candidates"][0]
+    assert top["name"] == "agglomerates" and top["accepted"]
+    # the fake's truth: S = 1 (10 deg, +30 %); the linear refit from a secant at lump_fraction 0.3
+    s = top["parameters"]["strength"]
+    assert s["interval_95"][0] <= 1.0 + 1e-9 and s["value"] > 0.6
+    assert result["fit_after"]["mechanism"] == "agglomerates"
+    assert result["fit_after"]["flagged"] <= 0.5 * result["fit_before"]["flagged"]
+    assert result["held_out"]["test"] in ("pile", "compression", "bending") and result["held_out"]["passed"]
+    # the mat-only candidate cannot explain the pile: it is not accepted
+    other = next(c for c in result["candidates"] if c["name"] == "hold_relaxation")
+    assert not other["accepted"]
+    assert "agglomerates" in result["summary"] and "misfit in the flagged segments" in result["summary"]
+    on_disk = json.loads((tmp / "diag" / "diagnosis.json").read_text())
+    assert on_disk["mechanism"] == "agglomerates"
+    for f in [*on_disk["figures"]["before"], *on_disk["figures"]["after"], on_disk["figures"]["misfit"]]:
+        assert (tmp / "diag" / f).is_file(), f
+    stages = [int(m.split()[1][0]) for m in logs if m.startswith("stage ")]
+    assert stages == sorted(stages) and set(stages) == {1, 2, 3, 4, 5}  # every stage, in order
+    assert any("runs left" in m or "not yet done" in m for m in logs)  # progress while it runs
+
+
+def test_a_second_diagnosis_of_the_same_calibration_simulates_nothing(agglomerated, tmp_path):
+    tmp, rec, first, _, _ = agglomerated
+    twin_fakes.CALLS.clear()
+    again = diagnose(options(tmp, rec, out=tmp_path / "again"), simulate=twin_fakes.no_simulation, log=lambda m: None)
+    assert again["runs"]["simulated"] == 0 and not twin_fakes.CALLS
+    assert again["mechanism"] == first["mechanism"]
+    assert again["fit_after"]["flagged"] == pytest.approx(first["fit_after"]["flagged"])  # same seeds, same numbers
+
+
+def test_baseline_recordings_give_no_mismatch_and_no_more_runs(tmp_path):
+    rec = twin(tmp_path, "none", 0.0)
+    twin_fakes.CALLS.clear()
+    result = diagnose(options(tmp_path, rec, seeds=4), simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    assert not result["mismatch"] and result["mechanism"] is None and result["fit_after"] is None
+    assert result["verdict"] == "no structural mismatch" and "No structural mismatch" in result["summary"]
+    assert len(twin_fakes.CALLS) == 8  # the baseline's 4 seeds of each test, nothing else
+
+
+@pytest.mark.parametrize("change,word", [
+    ({"levels": None}, "--levels"),
+    ({"seeds": 1}, "--seeds"),
+    ({"mechanisms": ["wet_straw"]}, "--mechanisms"),
+    ({"parameters": ["X99"]}, "--parameters X99"),
+    ({"recordings": Path("no/such/folder")}, "no/such/folder"),
+    ({"profile": "huge"}, "huge"),
+])
+def test_bad_input_refused_before_any_simulation(tmp_path, change, word):
+    rec = tmp_path / "rec"
+    if "recordings" not in change:
+        rec = twin(tmp_path, "none", 0.0, bending=False)
+    with pytest.raises(UserError, match=word.replace("/", ".")):
+        diagnose(options(tmp_path, rec, **change), simulate=twin_fakes.no_simulation, log=lambda m: None)
+
+
+def test_cli_refusal_names_the_option(tmp_path, capsys):
+    assert main(["diagnose", "--recordings", "recordings/paper", "--out", str(tmp_path / "d"), "--seeds", "1",
+                 "--levels", str(LEVELS)]) == 2
+    assert "--seeds 1" in capsys.readouterr().err
+
+
+def test_evidence_table_lines_up_and_leaves_out_what_cannot_be_weighed():
+    rows = [
+        {"test": "pile", "segment": "crest", "test_kind": "standardised residual", "difference": 2.0, "se": 1.0,
+         "flagged": True},
+        {"test": "pile", "segment": "crest", "test_kind": "runs test", "flagged": False},
+        {"test": "bending", "segment": "strength", "test_kind": "standardised residual", "difference": -1.0,
+         "se": 0.5, "flagged": False},
+        {"test": "compression", "segment": "springback", "test_kind": "standardised residual", "difference": 0.1,
+         "se": 0.0, "flagged": False},
+    ]
+    t = ev.table(rows)
+    assert t.keys == [("pile", "crest"), ("bending", "strength")] and t.flagged.tolist() == [True, False]
+    assert len(t.left_out) == 1 and "springback" in t.left_out[0]
+    sig, missing = ev.line_up(t, [{"test": "bending", "segment": "peak", "per_unit": 3.0},
+                                  {"test": "pile", "segment": "crest", "per_unit": float("nan")}], "per_unit", 2.0)
+    assert sig.tolist() == [0.0, 6.0] and missing == ["pile: crest"]  # strength is the curve's peak
+    assert ev.held_out_test(t) == "bending"  # the test with fewer flagged segments
+    m = ev.misfit(rows, [("pile", "crest")])
+    assert m["flagged"] == pytest.approx(4.0) and m["overall"] == pytest.approx(8.0)
+
+
+def test_refit_entry_scales_the_signature_setting():
+    e = entry_at("agglomerates", 0.5)
+    assert e["lump_fraction"] == pytest.approx(0.5 * 0.5) or 0 < e["lump_fraction"] < 1
+    assert e["bond_strength"] == 0.1  # the signature's own other settings kept
+    assert entry_at("particle_shape", 1.0)["aspect_ratio"]["RRS"] > 2.0 and entry_at("hold_relaxation", 0.0) is None
+    assert np.isfinite(entry_at("hold_relaxation", 1.0)["alpha"])

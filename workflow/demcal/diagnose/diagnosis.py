@@ -1,0 +1,397 @@
+"""`demcal diagnose`, its stages: locate -> weigh (sensitivities, signatures) -> decide -> refit by
+re-simulation -> write.
+
+1. locate   the calibrated baseline, N seeds of each test the recordings need, against the recordings
+            (demcal.diagnose.locate); nothing flagged: no mismatch, nothing more is simulated;
+2. weigh    the baseline parameters' sensitivities (demcal.diagnose.baseline) and every candidate's
+            signature (demcal.diagnose.signatures), on the same seeds, cached in CACHE;
+3. decide   demcal.diagnose.decide's rule on the weighed segments, one test held out (evidence.py);
+4. refit    the named mechanism (both, for a tie) at the decided strength and re-tuned baseline,
+            simulated on the same seeds and located again; up to `refit_steps` Gauss-Newton steps
+            while the flagged misfit is not yet halved;
+5. write    OUT/diagnosis.json, summary.txt, located_before.json, located_after.json, figures.
+
+Every run lives in CACHE (default OUT/cache): baseline runs are the signatures' 'off' runs, so a
+second diagnosis of the same calibration pays only for what it has not seen.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from demcal.diagnose import evidence as ev
+from demcal.diagnose import signatures as sg
+from demcal.errors import UserError
+from demcal.files import write_json_atomic
+
+MECHANISMS = tuple(sg.SETTINGS)
+STAGES = 5
+
+
+@dataclass
+class Options:
+    recordings: Path
+    out: Path
+    config: Path | None = None
+    profile: str | None = None
+    levels: Path | None = None
+    seeds: int = 3
+    seed_base: int = 101
+    cache: Path | None = None
+    jobs: int = 2
+    alpha: float = 0.05
+    parameters: list[str] | None = None
+    mechanisms: list[str] | None = None
+    locate_only: bool = False
+    refit_steps: int = 2
+
+
+@dataclass
+class Setup:
+    rec: object
+    cfg: dict
+    config: Path
+    profile: str
+    levels: dict
+    kinds: set
+    params: list
+    mechanisms: list[str]
+    seeds: list[int]
+    cache: Path
+    counts: dict = field(default_factory=lambda: {"simulated": 0, "cached": 0})
+
+
+def prepare(o: Options, log) -> Setup:
+    """Every refusal before any simulation: recordings, config, profile, levels, options."""
+    from demcal.config import load_config
+    from demcal.diagnose.baseline import baseline_parameters
+    from demcal.diagnose.build import needs
+    from demcal.diagnose.simulate import seeds
+    from demcal.paths import DEFAULT_CONFIG
+    from demcal.recordings.load import load_recordings
+    from demcal.sim.bending_params import bending_profile
+    from demcal.sim.options import levels_file
+    from demcal.sim.scaling import resolved_profile
+    if o.seeds < 2:
+        raise UserError(f"--seeds {o.seeds}: the seed noise needs at least 2")
+    if o.jobs < 1:
+        raise UserError(f"--jobs {o.jobs}: give at least 1")
+    if not 0 < o.alpha < 1:
+        raise UserError(f"--alpha {o.alpha}: give a level between 0 and 1, e.g. 0.05")
+    if o.refit_steps < 1:
+        raise UserError(f"--refit-steps {o.refit_steps}: give at least 1")
+    mechanisms = list(o.mechanisms or MECHANISMS)
+    for m in mechanisms:
+        if m not in sg.SETTINGS:
+            raise UserError(f"--mechanisms {m}: not in the library ({', '.join(MECHANISMS)})")
+    log(f"stage 1/{STAGES}: reading recordings {o.recordings}")
+    rec = load_recordings(o.recordings)  # every bad recording refused here
+    log("recorded: " + "; ".join(rec.what()))
+    config = Path(o.config or DEFAULT_CONFIG)
+    cfg = load_config(config)
+    profile = o.profile or cfg["profile"]
+    resolved_profile(cfg, profile)
+    if o.levels is None:
+        raise UserError("--levels is required: the calibrated levels (JSON with a 'calibrated' mapping, e.g. "
+                        "results/calibrated/levels.json from the refine stage)")
+    levels = levels_file(o.levels)
+    kinds = needs(rec)
+    if not kinds:
+        raise UserError(f"{rec.folder}: nothing to compare (no pile, compression or bending recorded)")
+    if "bending" in kinds:
+        bending_profile(cfg, profile)
+    params = baseline_parameters(cfg, levels, kinds, o.parameters)
+    return Setup(rec, cfg, config, profile, levels, kinds, params, mechanisms, seeds(o.seeds, o.seed_base),
+                 Path(o.cache) if o.cache else Path(o.out) / "cache")
+
+
+class Runner:
+    """Plans (refusals first) and runs batches of runs in the cache, counting what it paid."""
+
+    def __init__(self, s: Setup, o: Options, log, simulate):
+        self.s, self.o, self.log, self.simulate = s, o, log, simulate
+
+    def plan(self, kind: str, cfg: dict, levels: dict, label: str, entry=None):
+        from demcal.diagnose.simulate import plan
+        folder = sg.run_cache(self.s.cache, kind, label, cfg, self.s.profile, levels, entry)
+        return (plan([kind], cfg, self.s.profile, self.s.seeds, levels, folder), cfg, levels)
+
+    def run(self, batches: list, what: str) -> list[dict]:
+        from demcal.diagnose.simulate import ensure_batches
+        todo = sum(not c for b in batches for *_, c in b[0])
+        done = sum(c for b in batches for *_, c in b[0])
+        self.s.counts["simulated"] += todo
+        self.s.counts["cached"] += done
+        self.log(f"{what}: {todo} run(s) to simulate, {done} cached ({self.o.jobs} at a time)")
+        return ensure_batches(batches, self.s.profile, log=self.log, simulate=self.simulate, jobs=self.o.jobs)
+
+
+def _located(s: Setup, folders: dict, alpha: float, log):
+    from demcal.diagnose.locate_cli import located
+    return located(s.rec, folders, alpha=alpha, log=log)
+
+
+def baseline_folders(s: Setup, runner: Runner) -> dict:
+    batches = [runner.plan(k, s.cfg, s.levels, "off") for k in sorted(s.kinds, key=("repose", "bending").index)]
+    out: dict = {}
+    for b in runner.run(batches, "baseline (the calibrated model)"):
+        out.update(b)
+    return out
+
+
+def weigh(s: Setup, runner: Runner, t: ev.Table, base: dict, log) -> tuple[np.ndarray, dict, list[str]]:
+    """(J, {mechanism: signature per unit strength}, notes): every needed run in one batch."""
+    from demcal.diagnose import twin_setting as ts
+    from demcal.diagnose.baseline import applied
+    notes: list[str] = []
+    shifted, batches = [], []
+    for i, p in enumerate(s.params):
+        coded = [0.0] * len(s.params)
+        coded[i] = p.step
+        cfg, lv = applied(s.cfg, s.levels, s.params, coded)
+        for kind in [k for k in p.tests if k in s.kinds]:
+            shifted.append((p, kind, len(batches)))
+            batches.append(runner.plan(kind, cfg, lv, f"{p.name}{'+' if p.step > 0 else '-'}"))
+    sig_batches = {m: sg.batches(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=s.kinds) for m in s.mechanisms}
+    for m, per_kind in sig_batches.items():
+        for kind, pair in per_kind.items():
+            batches += pair
+    log(f"stage 2/{STAGES}: sensitivities of {', '.join(p.name for p in s.params)} and signatures of "
+        f"{', '.join(s.mechanisms)}")
+    done = runner.run(batches, "sensitivities and signatures")
+    J = np.zeros((len(t.keys), len(s.params)))
+    for p, kind, b in shifted:
+        rows = [{"test": seg.test, "segment": seg.name, **sg.effect(seg.sim, seg.rec, p.step)}
+                for seg in sg.segments_of(kind, base[kind], done[b][kind])]
+        col, missing = ev.line_up(t, rows, "per_unit")
+        J[:, s.params.index(p)] += col
+        notes += [f"sensitivity to {p.name} not measured at {x} (a seed had no value): taken as 0" for x in missing]
+    sigs = {}
+    for m in s.mechanisms:
+        rows = sg.measure(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=s.kinds, simulate=False, log=log)
+        st = sg.SETTINGS[m]
+        top = ts.documented_range(m)[1]
+        # per unit of the parameter -> per unit strength (1 = the top of the documented range)
+        sigs[m], missing = ev.line_up(t, rows, "per_unit", scale=top - st.off)
+        notes += [f"signature of {m} not measured at {x} (a seed had no value): taken as 0" for x in missing]
+    return J, sigs, notes
+
+
+def entry_at(m: str, strength: float) -> dict | None:
+    """The mechanism's entry at a strength on the signature's own setting (its other settings kept),
+    the main parameter at off + strength (top - off)."""
+    from demcal.diagnose import twin_setting as ts
+    if strength <= 0:
+        return None
+    st = sg.SETTINGS[m]
+    value = st.off + float(strength) * (ts.documented_range(m)[1] - st.off)
+    entry = copy.deepcopy(st.entry)
+    name, _, sub = st.parameter.partition(".")
+    if sub:
+        entry[name][sub] = value
+    else:
+        entry[name] = value
+    return entry
+
+
+def refit(s: Setup, runner: Runner, t: ev.Table, J, sig, m: str, cand, log, steps: int, before_flagged: float,
+          base: dict):
+    """Re-simulate the candidate at its decided setting; Gauss-Newton steps (same J and signature)
+    while the flagged misfit is not halved. Returns the record and the last runs' rows and folders."""
+    from scipy.optimize import lsq_linear
+    from demcal.diagnose.baseline import applied
+    a, b = np.array(cand.fit.baseline_step, float), float(cand.fit.strength)
+    lower = np.array([p.lower for p in s.params])
+    upper = np.array([p.upper for p in s.params])
+    flagged_keys = [k for k, f in zip(t.keys, t.flagged) if f]
+    history = []
+    for step in range(1, steps + 1):
+        cfg, lv = applied(s.cfg, s.levels, s.params, a)
+        entry = entry_at(m, b)
+        cfg = sg.mechanism_config(cfg, entry)
+        log(f"stage 4/{STAGES}: refit {m}, step {step}/{steps}: strength {b:.3f}, "
+            + ", ".join(f"{p.name} {p.value(x):.4g}" for p, x in zip(s.params, a)))
+        # a test that neither the mechanism nor a moved parameter acts on keeps the baseline's runs
+        # (e.g. hold_relaxation's piles: no hold in a repose test, the same physics, only another chaos)
+        rerun = [k for k in sorted(s.kinds, key=("repose", "bending").index)
+                 if k in sg.SETTINGS[m].tests or any(x != 0 and k in p.tests for p, x in zip(s.params, a))]
+        batches = [runner.plan(k, cfg, lv, f"refit-{m}", entry) for k in rerun]
+        folders: dict = {k: v for k, v in base.items() if k not in rerun}
+        for bb in runner.run(batches, f"refit of {m}, step {step}" + (
+                f" (baseline runs kept for {', '.join(sorted(folders))}: nothing acting on it moved)" if folders else "")):
+            folders.update(bb)
+        rows, text, built, repose, bending = _located(s, folders, runner.o.alpha, log)
+        fit = ev.misfit(rows, flagged_keys)
+        history.append({"step": step, "strength": b, "baseline_coded": a.tolist(), "fit": fit,
+                        "folders": {k: [str(f) for f in v] for k, v in folders.items()}})
+        log(f"refit {m}, step {step}: flagged misfit {before_flagged:.1f} -> {fit['flagged']:.1f}")
+        if fit["flagged"] <= 0.5 * before_flagged or step == steps:
+            return history, rows, text, built, repose, bending
+        # the residual left, fitted again on the same linearisation from where we are
+        t2 = ev.table(rows)
+        r2, _ = ev.line_up(t, [{"test": k[0], "segment": k[1], "d": d} for k, d in zip(t2.keys, t2.residual)], "d")
+        A = np.column_stack([J, sig]) / t.se[:, None]
+        lo, hi = np.append(lower - a, -b), np.append(upper - a, 1.0 - b)
+        lo, hi = np.minimum(lo, 0.0), np.maximum(hi, 0.0)
+        d = lsq_linear(A, r2 / t.se, bounds=(lo, hi), method="bvls").x
+        a, b = a + d[:-1], float(np.clip(b + d[-1], 0.0, 1.0))
+
+
+def _intervals(s: Setup, t: ev.Table, J, sig, cand) -> dict:
+    from demcal.diagnose import twin_setting as ts
+    from demcal.diagnose.decide import standard_errors
+    se = standard_errors(t.se, J, sig)
+    out = {}
+    for p, a, e in zip(s.params, cand.fit.baseline_step, se[:-1]):
+        out[p.name] = {"value": p.value(a), "calibrated": p.x0, "what": p.words,
+                       "interval_95": [p.value(a - 1.96 * e), p.value(a + 1.96 * e)] if np.isfinite(e) else None}
+        if not np.isfinite(e):
+            out[p.name]["note"] = "not identified: it moves none of the weighed segments (kept at its calibrated value)"
+
+    st = sg.SETTINGS[cand.name]
+    span = ts.documented_range(cand.name)[1] - st.off
+    b, e = cand.fit.strength, se[-1]
+    out["strength"] = {"value": b, "interval_95": [max(0.0, b - 1.96 * e), min(1.0, b + 1.96 * e)],
+                       "parameter": st.parameter, "parameter_value": st.off + b * span,
+                       "what": "share of the documented range's top (0 = off)"}
+    return out
+
+
+def _candidate_dict(s, t, J, sigs, c) -> dict:
+    return {"name": c.name, "score": {"d_aic": c.d_aic, "flagged_share": c.flagged_share},
+            "accepted": c.accepted, "why": c.why, "parameters": _intervals(s, t, J, sigs[c.name], c),
+            "fit": {"chi2_linear": c.fit.chi2},
+            "held_out": {"gain": c.held_out_gain, "prediction_chi2": c.held_out_chi2, "limit": c.held_out_limit}}
+
+
+def cannot_tell(s: Setup, t: ev.Table) -> list[str]:
+    """What numbers alone cannot tell (said in the summary)."""
+    out = []
+    p = len(s.params)
+    if len(t.keys) <= p:
+        out.append(f"From {len(t.keys)} recorded number(s) and {p} re-tunable baseline parameters "
+                   f"({', '.join(x.name for x in s.params)}) no mechanism can be told from a parameter error: "
+                   "any such mismatch is absorbed by re-tuning. Pile photos and compression and bending curves "
+                   "give the segments (hold decay, pre-peak, flanks) that separate the candidates.")
+    if not s.rec.photos and s.rec.angle_deg is not None:
+        out.append("The pile is known by its angle only: the flanks, crest and toe of a photo are not compared.")
+    if s.rec.bending_strength_Pa is not None and not s.rec.bending_curves and not s.rec.compression_curves:
+        out.append("The mat is known by its bending strength only: whether a shortfall there is consolidation-"
+                   "dependent adhesion (what the paper's authors suspected) or a bond-strength parameter cannot be "
+                   "told from one number; the compression curve's hold decay and the bending curve's stiffness and "
+                   "pre-peak can tell them apart (docs/mechanisms.md, Signatures).")
+    return out
+
+
+def diagnose(o: Options, *, simulate=None, log=print) -> dict:
+    from demcal.diagnose.decide import NAMED, TIE, decide
+    t0 = time.time()
+    s = prepare(o, log)
+    runner = Runner(s, o, log, simulate)
+    out = Path(o.out)
+    log(f"stage 1/{STAGES}: locate, {len(s.seeds)} seeds ({s.seeds[0]}..{s.seeds[-1]}) of "
+        f"{', '.join(sorted(s.kinds))} at profile {s.profile}; runs in {s.cache}")
+    base = baseline_folders(s, runner)
+    rows, text, built, repose, bending = _located(s, base, o.alpha, log)
+    t = ev.table(rows)
+    located = [{k: r.get(k) for k in ("test", "segment", "test_kind", "statistic", "p_value", "p_adjusted",
+                                       "direction")} for r in rows if r["flagged"]]
+    flagged_keys = [k for k, f in zip(t.keys, t.flagged) if f]
+    fit_before = ev.misfit(rows, flagged_keys)
+    result = {"mismatch": bool(located), "located": located, "mechanism": None, "verdict": None,
+              "candidates": [], "fit_before": fit_before, "fit_after": None, "held_out": None,
+              "located_summary": text, "not_weighed": t.left_out, "notes": [],
+              "recordings": str(s.rec.folder), "recorded": s.rec.what(), "config": str(s.config),
+              "profile": s.profile, "levels": s.levels, "levels_file": str(o.levels), "seeds": s.seeds,
+              "baseline_parameters": [p.name for p in s.params], "library": s.mechanisms,
+              "cache": str(s.cache)}
+    after = None
+    if o.locate_only or not located:
+        result["verdict"] = "located only" if o.locate_only else "no structural mismatch"
+        words = text + cannot_tell(s, t)
+        if not located:
+            words.append("No structural mismatch: nothing differs beyond the noise, so no mechanism is sought.")
+    else:
+        J, sigs, notes = weigh(s, runner, t, base, log)
+        result["notes"] += notes
+        held_test = ev.held_out_test(t)
+        log(f"stage 3/{STAGES}: deciding among {', '.join(s.mechanisms)} on {len(t.keys)} segments "
+            f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
+        dec = decide(t.residual, t.se, t.names, baseline_sensitivity=J,
+                     baseline_lower=[p.lower for p in s.params], baseline_upper=[p.upper for p in s.params],
+                     signatures=sigs, flagged=t.flagged, held_out=None if held_test is None else t.mask(held_test),
+                     alpha=o.alpha)
+        result["verdict"], result["mechanism"] = dec.verdict, dec.mechanism
+        result["candidates"] = [_candidate_dict(s, t, J, sigs, c) for c in dec.candidates]
+        result["baseline_refit"] = {"chi2_linear": dec.baseline.chi2, "coded": dec.baseline.baseline_step.tolist()}
+        result["separating_segment"] = dec.separating_segment
+        words = text + [dec.summary] + cannot_tell(s, t)
+        refits = [c for c in dec.candidates if c.accepted][: (2 if dec.verdict == TIE else 1)] \
+            if dec.verdict in (NAMED, TIE) else []
+        for c in refits:
+            history, rows_a, text_a, built_a, repose_a, bending_a = refit(
+                s, runner, t, J, sigs[c.name], c.name, c, log, o.refit_steps, fit_before["flagged"], base)
+            next(x for x in result["candidates"] if x["name"] == c.name)["resimulated"] = history
+            if after is None:
+                after = (c.name, rows_a, built_a, repose_a, bending_a, history[-1]["fit"])
+        if after is not None:
+            name, rows_a, _, _, _, fit_a = after
+            result["fit_after"] = {**fit_a, "mechanism": name}
+            top = next(c for c in dec.candidates if c.name == name)
+            result["held_out"] = {"test": held_test, "gain": top.held_out_gain, "prediction_chi2": top.held_out_chi2,
+                                  "limit": top.held_out_limit,
+                                  "passed": None if held_test is None else bool(
+                                      (top.held_out_gain or 0) > 0 or top.held_out_chi2 <= top.held_out_limit)}
+            ratio = fit_a["flagged"] / fit_before["flagged"] if fit_before["flagged"] > 0 else float("nan")
+            words.append(f"Re-simulated with {name} refitted: the misfit in the flagged segments went from "
+                         f"{fit_before['flagged']:.1f} to {fit_a['flagged']:.1f} ({ratio:.0%} of before), overall "
+                         f"{fit_before['overall']:.1f} -> {fit_a['overall']:.1f} over {fit_a['n']} segments.")
+        words += [f"Note: {n}." for n in result["notes"]]
+    result["summary"] = " ".join(w for w in words if w)
+    result["runs"] = dict(s.counts)
+    result["wall_time_s"] = round(time.time() - t0, 1)
+    _write(out, result, rows, text, built, s, repose, bending, after)
+    log(f"stage 5/{STAGES}: wrote {out / 'diagnosis.json'} ({s.counts['simulated']} runs simulated, "
+        f"{s.counts['cached']} cached, {result['wall_time_s']:.0f} s)")
+    return result
+
+
+def _write(out: Path, result, rows, text, built, s: Setup, repose, bending, after) -> None:
+    """diagnosis.json, summary.txt, misfit.png (always), before/ and after/ (located rows and
+    figures), and every figure once more in figures/ as before_*.png / after_*.png (the report's)."""
+    import shutil
+    from demcal.diagnose import figures
+    from demcal.diagnose.locate_cli import _write_outputs
+    out.mkdir(parents=True, exist_ok=True)
+    shutil.rmtree(out / "figures", ignore_errors=True)
+    shutil.rmtree(out / "after", ignore_errors=True)  # a rerun without a refit must not keep an old one
+    (out / "figures").mkdir()
+    sets = {"before": _write_outputs(out / "before", rows, text, built, s.rec, repose, bending)}
+    if after is not None:
+        name, rows_a, built_a, repose_a, bending_a, _ = after
+        sets["after"] = _write_outputs(out / "after", rows_a, [], built_a, s.rec, repose_a, bending_a)
+    result["figures"] = {}
+    for when, paths in sets.items():
+        result["figures"][when] = []
+        for f in paths:
+            shutil.copyfile(f, out / "figures" / f"{when}_{f.name}")
+            result["figures"][when].append(f"figures/{when}_{f.name}")
+    figures.misfit_figure(result["fit_before"], result["fit_after"], out / "misfit.png")
+    result["figures"]["misfit"] = "misfit.png"
+    (out / "summary.txt").write_text(result["summary"] + "\n")
+    write_json_atomic(out / "diagnosis.json", json.loads(json.dumps(result, default=_plain)))
+
+
+def _plain(x):
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, Path):
+        return str(x)
+    raise TypeError(f"not JSON: {type(x)}")
