@@ -139,3 +139,22 @@ def test_refit_entry_scales_the_signature_setting():
     assert e["bond_strength"] == 0.1  # the signature's own other settings kept
     assert entry_at("particle_shape", 1.0)["aspect_ratio"]["RRS"] > 2.0 and entry_at("hold_relaxation", 0.0) is None
     assert np.isfinite(entry_at("hold_relaxation", 1.0)["alpha"])
+
+
+@pytest.mark.parametrize("mechanism,strength", [("agglomerates", 1.0), ("none", 0.0)])
+def test_recordings_corrupted_as_real_ones_give_the_same_answer(tmp_path, mechanism, strength):
+    """The same twin runs recorded by ideal instruments (PNG, no load noise) and by lab ones (tilt
+    1-2 deg, uneven light, JPEG, 1 % load-cell noise, a 20 um crosshead zero error): same verdict."""
+    answers = []
+    for label, kw in (("ideal", dict(camera="ideal", load_noise=0.0)),
+                      ("lab", dict(camera="lab", load_noise=0.01, displacement_offset_m=2e-5))):
+        o = TwinOptions(config=None, profile="tiny", mechanism=mechanism, strength=strength, seed=4,
+                        out=tmp_path / f"rec_{label}", truth=tmp_path / "truth" / f"{label}.json", levels=LEVELS,
+                        conceal=False, piles=5, mats=3, work=tmp_path / "work", **kw)
+        make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+        d = diagnose(options(tmp_path, o.out, out=tmp_path / f"diag_{label}"), simulate=twin_fakes.fake_simulate,
+                     log=lambda m: None)
+        answers.append((d["mismatch"], d["verdict"], d["mechanism"]))
+    assert answers[0] == answers[1], answers
+    if mechanism != "none":
+        assert answers[0][2] == mechanism

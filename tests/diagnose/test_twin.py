@@ -222,3 +222,14 @@ def test_out_of_library_wall_friction_changes_only_the_wall_pairs(cfg, tmp_path)
     o = options(tmp_path, mechanism="wall_friction", strength=0.5, piles=2, mats=2)
     truth = make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
     assert truth["outside_library"] and truth["pairs_changed"] == pairs and truth["main_parameter"] is None
+
+
+def test_mats_only_twin_records_no_pile(tmp_path):
+    twin_fakes.CALLS.clear()
+    o = options(tmp_path, mechanism="hold_relaxation", strength=0.5, piles=0, mats=2)
+    truth = make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    rec = load_recordings(o.out)
+    assert not rec.photos and rec.angle_deg is None and len(rec.bending_curves) == 2
+    assert {k for k, _ in twin_fakes.CALLS} == {"bending"} and "angle_deg" not in truth["recorded"]
+    with pytest.raises(UserError, match="--piles 0"):
+        make_twin(options(tmp_path, piles=0, bending=False), simulate=twin_fakes.no_simulation)

@@ -76,18 +76,20 @@ def test_readme_one_run_command_runs(clone):
     assert "angle" in res.stdout
 
 
-def test_readme_locate_command_parses_and_names_shipped_recordings():
-    """The README's `demcal locate` line needs a finished study (its levels.json), so it is not
-    run here: its options must parse and the recordings folder it names must ship."""
+@pytest.mark.parametrize("sub", ["locate", "diagnose"])
+def test_readme_recordings_commands_parse_and_name_shipped_recordings(sub):
+    """The README's `demcal locate` and `demcal diagnose` lines need a finished study (its
+    levels.json), so they are not run here: their options must parse and the recordings folder
+    they name must ship."""
     import argparse
     import importlib
 
     from demcal.cli import SUBCOMMANDS
 
-    (cmd,) = [c for c in readme_commands() if c.startswith("demcal locate ")]
+    (cmd,) = [c for c in readme_commands() if c.startswith(f"demcal {sub} ")]
     words = shlex.split(cmd)
-    parser = argparse.ArgumentParser(prog="demcal locate", exit_on_error=False)
-    importlib.import_module(SUBCOMMANDS["locate"][0]).add_arguments(parser)
+    parser = argparse.ArgumentParser(prog=f"demcal {sub}", exit_on_error=False)
+    importlib.import_module(SUBCOMMANDS[sub][0]).add_arguments(parser)
     args = parser.parse_args(words[2:])
     assert (ROOT / args.recordings / "recordings.yaml").is_file()
 

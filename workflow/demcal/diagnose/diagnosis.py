@@ -303,6 +303,9 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
                                        "direction")} for r in rows if r["flagged"]]
     flagged_keys = [k for k, f in zip(t.keys, t.flagged) if f]
     fit_before = ev.misfit(rows, flagged_keys)
+    log(f"located: {len(located)} of {len(rows)} rows flagged" + (": " + "; ".join(
+        f"{r['test']}: {r['segment']} ({r['test_kind']}, adjusted p {r['p_adjusted']:.2g})" for r in located)
+        if located else ""))
     result = {"mismatch": bool(located), "located": located, "mechanism": None, "verdict": None,
               "candidates": [], "fit_before": fit_before, "fit_after": None, "held_out": None,
               "located_summary": text, "not_weighed": t.left_out, "notes": [],

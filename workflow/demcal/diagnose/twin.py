@@ -35,7 +35,8 @@ ANGLE_PRIOR_SLOPE = 30.0  # deg per J/m2: first step only (a stated guess; the s
 ANGLE_FLOOR_DEG = 0.5  # concealed at |gap| <= max(se, this)
 PEAK_FLOOR_SHARE = 0.02  # of the baseline peak
 FORCE_FACTOR_SPAN = 4.0  # force_factor kept within [/4, x4] of the calibrated
-OUT_PATTERNS = ("recordings.yaml", "pile_*.jpg", "compression_*.csv", "bending_*.csv")
+OUT_PATTERNS = ("recordings.yaml", "pile_*.jpg", "pile_*.png", "compression_*.csv", "bending_*.csv")
+CAMERAS = ("lab", "ideal")
 
 
 @dataclass
@@ -57,6 +58,8 @@ class TwinOptions:
     mm_per_px: float = 0.25
     lab_dt_s: float = 0.1  # a 10 Hz logger
     load_noise: float = 0.005  # of the curve's peak
+    camera: str = "lab"  # lab: tilt, uneven light, JPEG (instruments.py); ideal: the rendered picture as PNG
+    displacement_offset_m: float = 0.0  # a crosshead zero error, added to every logged displacement
     work: Path | None = None
     jobs: int = 1  # runs at a time
 
@@ -108,13 +111,18 @@ def prepare(o: TwinOptions) -> Prepared:
     if not isinstance(o.seed, int) or not 0 <= o.seed <= MAX_TWIN_SEED:
         raise UserError(f"--seed {o.seed}: give an integer 0-{MAX_TWIN_SEED} (it picks the twin's seed block)")
     for opt, n, least in (("--piles", o.piles, 2), ("--mats", o.mats, 2), ("--conceal-seeds", o.conceal_seeds, 2)):
-        if not least <= n <= MAX_COUNT:
-            raise UserError(f"{opt} {n}: give {least}-{MAX_COUNT} (replicates need a spread)")
+        if not least <= n <= MAX_COUNT and not (opt == "--piles" and n == 0 and o.bending):
+            raise UserError(f"{opt} {n}: give {least}-{MAX_COUNT} (replicates need a spread)"
+                            + ("; or --piles 0 for a lab that pressed mats only" if opt == "--piles" else ""))
     if o.max_steps < 1:
         raise UserError(f"--max-steps {o.max_steps}: give at least 1")
     for opt, v in (("--mm-per-px", o.mm_per_px), ("--lab-dt", o.lab_dt_s)):
         if not v > 0:
             raise UserError(f"{opt} {v}: must be positive")
+    if o.camera not in CAMERAS:
+        raise UserError(f"--camera {o.camera!r}: give one of {', '.join(CAMERAS)}")
+    if not abs(o.displacement_offset_m) < 1e-3:
+        raise UserError(f"--displacement-offset {o.displacement_offset_m}: give a small zero error in m (|x| < 1 mm)")
     if not 0 <= o.load_noise < 0.2:
         raise UserError(f"--load-noise {o.load_noise}: give a share of the peak in [0, 0.2)")
     out, truth = Path(o.out), Path(o.truth)
@@ -186,6 +194,9 @@ def conceal(o: TwinOptions, p: Prepared, runs: Runs, log) -> tuple[dict, float, 
         return levels, ff0, {"done": False, "why": why}
     s = p.seeds["conceal"]
     twin_cfg = ts.merged_config(cfg, ts.overlay(p.base_config, cfg, p.entry, pairs=p.pairs))
+    if o.piles == 0:
+        record["angle"] = {"done": False, "why": "--piles 0: no pile recorded, no angle to conceal"}
+        return _conceal_peak(o, p, runs, log, levels, record)
     if "repose" not in acts_on(o.mechanism):
         # nothing to hide: paired piles differ only by the pour's chaos (a changed engine list), and a
         # secant on 2 seeds of chaos walks X9 to a bound (seen 2026-12-16 with hold_relaxation: 0.544 -> 0.7)
@@ -240,19 +251,26 @@ def _conceal_peak(o: TwinOptions, p: Prepared, runs: Runs, log, levels: dict, re
     return levels, peak.x, record
 
 
-def write_piles(folders: list[Path], out: Path, mm_per_px: float, rng) -> tuple[list, list, list]:
-    """pile_i.jpg per run, through the camera; (photo entries, angles, shots)."""
+def write_piles(folders: list[Path], out: Path, mm_per_px: float, rng, camera: str = "lab") -> tuple[list, list, list]:
+    """pile_i.jpg per run through the lab camera, or pile_i.png (the rendered picture itself) with
+    an ideal one; (photo entries, angles, shots)."""
+    import cv2
     from demcal.diagnose.instruments import draw_shot, take_photo
     from demcal.diagnose.photograph import rendered_pile
     photos, angles, shots = [], [], []
     for i, folder in enumerate(folders, 1):
         run, img = rendered_pile(folder, mm_per_px)
-        shot = draw_shot(rng)
-        name = f"pile_{i}.jpg"
-        (out / name).write_bytes(take_photo(img, shot, rng))
-        photos.append({"file": name, "mm_per_px": mm_per_px})  # no floor_row: the tilted photo is levelled
+        if camera == "ideal":
+            name = f"pile_{i}.png"
+            cv2.imwrite(str(out / name), img)
+            shots.append(None)
+        else:
+            shot = draw_shot(rng)
+            name = f"pile_{i}.jpg"
+            (out / name).write_bytes(take_photo(img, shot, rng))
+            shots.append(shot.to_dict())
+        photos.append({"file": name, "mm_per_px": mm_per_px})  # no floor_row: a tilted photo is levelled
         angles.append(round(run.angle_deg, 2))
-        shots.append(shot.to_dict())
     return photos, angles, shots
 
 
@@ -271,6 +289,8 @@ def write_mats(folders: list[Path], out: Path, cfg: dict, o: TwinOptions, rng) -
                             hold_clock=float(sim["lab_hold_time"]) / float(sim["hold_time"]),
                             noise_share=o.load_noise, rng=rng)
         b = log_bending(run.bending, step_m=float(bt["loading_speed"]) * o.lab_dt_s, noise_share=o.load_noise, rng=rng)
+        c["displacement_m"] += o.displacement_offset_m
+        b["displacement_m"] += o.displacement_offset_m
         comp.append(f"compression_{i}.csv")
         bend.append(f"bending_{i}.csv")
         c.to_csv(out / comp[-1], index=False, float_format="%.8g")
@@ -282,13 +302,16 @@ def write_mats(folders: list[Path], out: Path, cfg: dict, o: TwinOptions, rng) -
 def recordings_doc(o: TwinOptions, cfg: dict, piles, mats) -> dict:
     """recordings.yaml: what a lab hands over, nothing about the model behind it."""
     photos, angles, _ = piles
-    notes = (f"{len(photos)} piles photographed at {o.mm_per_px} mm/px (tilted camera, uneven light, JPEG); "
-             "angles are the piles' geometric angles")
+    camera = "tilted camera, uneven light, JPEG" if o.camera == "lab" else "ideal camera, PNG"
+    notes = (f"{len(photos)} piles photographed at {o.mm_per_px} mm/px ({camera}); "
+             "angles are the piles' geometric angles") if photos else "no pile recorded"
     if mats is not None:
         notes += (f"; {len(mats[0])} mats, curves logged at {1 / o.lab_dt_s:g} Hz lab time with load-cell noise of "
                   f"{o.load_noise:.2%} of the peak")
     doc = {"source": f"demcal twin, seed {o.seed}: synthetic recordings simulated in YADE at profile {o.profile}",
-           "notes": notes, "pile": {"photos": photos, "angle_deg": {"repeats": angles}}}
+           "notes": notes}
+    if photos:
+        doc["pile"] = {"photos": photos, "angle_deg": {"repeats": angles}}
     if mats is not None:
         comp, bend, strengths = mats
         bt = cfg["bending_test"]
@@ -327,19 +350,21 @@ def make_twin(o: TwinOptions, *, simulate=None, log=print) -> dict:
     p.work.mkdir(parents=True, exist_ok=True)
     overlay_path = ts.write_overlay(p.work / "overlay.yaml", over, "demcal twin: the hidden model, re-tuned")
     write_json_atomic(p.work / "levels.json", {"source": "demcal twin, re-tuned", "calibrated": levels})
-    log("recording: piles" + (" and mats" if o.bending else ""))
-    pile_runs = runs.folders("repose", twin_cfg, levels, p.seeds["piles"], "twin")
+    log("recording: " + " and ".join((["piles"] if o.piles else []) + (["mats"] if o.bending else [])))
+    pile_runs = runs.folders("repose", twin_cfg, levels, p.seeds["piles"], "twin") if o.piles else []
     mat_runs = runs.folders("bending", twin_cfg, levels, p.seeds["mats"], "twin") if o.bending else []
     out = Path(o.out)
     out.mkdir(parents=True, exist_ok=True)
     for pat in OUT_PATTERNS:
         for old in out.glob(pat):
             old.unlink()  # a rerun must not keep an earlier twin's files
-    piles = write_piles(pile_runs, out, o.mm_per_px, np.random.default_rng([o.seed, 1]))
+    piles = (write_piles(pile_runs, out, o.mm_per_px, np.random.default_rng([o.seed, 1]), o.camera)
+             if o.piles else ([], [], []))
     mats = write_mats(mat_runs, out, p.cfg, o, np.random.default_rng([o.seed, 2])) if o.bending else None
     (out / FILE_NAME).write_text(yaml.safe_dump(recordings_doc(o, p.cfg, piles, mats), sort_keys=False))
     rec = load_recordings(out)  # the twin is only done when its recordings load
-    recorded = {"angle_deg": summary_of(piles[1]), **({"strength_Pa": summary_of(mats[2])} if mats else {})}
+    recorded = {**({"angle_deg": summary_of(piles[1])} if o.piles else {}),
+                **({"strength_Pa": summary_of(mats[2])} if mats else {})}
     truth = {
         "mechanism": o.mechanism, "strength": o.strength, "entry": p.entry,
         "outside_library": o.mechanism in ts.OUTSIDE, "pairs_changed": p.pairs,
@@ -354,8 +379,9 @@ def make_twin(o: TwinOptions, *, simulate=None, log=print) -> dict:
                                                          "to": ff}},
         "concealment": record, "seeds": p.seeds, "recorded": recorded,
         "recorded_vs_baseline": how_well(record, recorded),
-        "camera": {"mm_per_px": o.mm_per_px, "shots": piles[2]},
-        "load_cell": {"noise_share_of_peak": o.load_noise, "lab_dt_s": o.lab_dt_s} if o.bending else None,
+        "camera": {"kind": o.camera, "mm_per_px": o.mm_per_px, "shots": piles[2]},
+        "load_cell": {"noise_share_of_peak": o.load_noise, "lab_dt_s": o.lab_dt_s,
+                      "displacement_offset_m": o.displacement_offset_m} if o.bending else None,
         "runs": {"piles": [str(f) for f in pile_runs], "mats": [str(f) for f in mat_runs]},
         "recordings": {"folder": str(out), "what": rec.what()},
         "options": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(o).items()},

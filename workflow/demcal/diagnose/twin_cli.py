@@ -27,7 +27,7 @@ def add_arguments(p):
     p.add_argument("--out", required=True, help="recordings folder to write")
     p.add_argument("--truth", required=True, help="JSON file for the truth (outside --out)")
     p.add_argument("--work", default=None, help="runs and overlay config (default: TRUTH's folder/<stem>_work)")
-    p.add_argument("--piles", type=int, default=5, help="replicate piles photographed (default 5)")
+    p.add_argument("--piles", type=int, default=5, help="replicate piles photographed (default 5; 0: mats only)")
     p.add_argument("--mats", type=int, default=3, help="replicate mats pressed and broken (default 3)")
     p.add_argument("--no-bending", action="store_true", help="piles only: no mat runs, no bending concealment")
     p.add_argument("--no-conceal", action="store_true", help="no re-tuning of the baseline parameters")
@@ -35,6 +35,10 @@ def add_arguments(p):
     p.add_argument("--max-steps", type=int, default=4, help="re-tuned values tried per headline at most (default 4)")
     p.add_argument("--mm-per-px", type=float, default=0.25, help="photo scale (default 0.25 mm/px)")
     p.add_argument("--lab-dt", type=float, default=0.1, help="logger interval in lab seconds (default 0.1: 10 Hz)")
+    p.add_argument("--camera", choices=("lab", "ideal"), default="lab",
+                   help="lab: tilt 1-2 deg, uneven light, JPEG (default); ideal: the rendered picture as PNG")
+    p.add_argument("--displacement-offset", type=float, default=0.0,
+                   help="crosshead zero error added to every logged displacement, m (default 0)")
     p.add_argument("--jobs", type=int, default=1, help="simulations at a time (default 1; 2 on a 2-core machine)")
     p.add_argument("--load-noise", type=float, default=0.005, help="load-cell noise, share of the peak (default 0.005)")
 
@@ -53,7 +57,8 @@ def options(args):
                        piles=args.piles, mats=args.mats, bending=not args.no_bending, conceal=not args.no_conceal,
                        conceal_seeds=args.conceal_seeds, max_steps=args.max_steps, mm_per_px=args.mm_per_px,
                        lab_dt_s=args.lab_dt, load_noise=args.load_noise,
-                       work=Path(args.work) if args.work else None, jobs=args.jobs)
+                       work=Path(args.work) if args.work else None, jobs=args.jobs,
+                       camera=args.camera, displacement_offset_m=args.displacement_offset)
 
 
 def log(msg: str) -> None:
@@ -66,7 +71,7 @@ def run(args) -> int:
     truth = make_twin(options(args), log=log)
     rec = truth["recorded"]
     print(f"recordings {truth['recordings']['folder']}: {'; '.join(truth['recordings']['what'])}")
-    print(f"angle repeats mean {rec['angle_deg']['mean']:.2f} deg (n {rec['angle_deg']['n']})"
-          + (f", strength mean {rec['strength_Pa']['mean']:.0f} Pa" if "strength_Pa" in rec else "")
-          + f"; truth in {args.truth}, {truth['wall_time_s']:.0f} s")
+    parts = ([f"angle repeats mean {rec['angle_deg']['mean']:.2f} deg (n {rec['angle_deg']['n']})"] if "angle_deg" in rec
+             else []) + ([f"strength mean {rec['strength_Pa']['mean']:.0f} Pa"] if "strength_Pa" in rec else [])
+    print(", ".join(parts) + f"; truth in {args.truth}, {truth['wall_time_s']:.0f} s")
     return 0

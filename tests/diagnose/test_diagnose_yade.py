@@ -1,0 +1,34 @@
+"""demcal twin + demcal diagnose end to end in YADE at `tiny`, on one concealed case (issue 16's CI
+test). Reduced so that it fits the CI budget while every stage runs: a lab that pressed mats only
+(`--piles 0`: 3 mats, no piles), hold relaxation hidden at S = 0.8 with the bending peak concealed
+by re-tuning the bonds' force_factor (2 seeds per concealment step, at most 3 steps), and a
+diagnosis with 3 seeds, two candidates (hold_relaxation and compaction_bonds, both acting on the
+mat) and force_factor as the re-tunable baseline parameter. The full library and the other cases
+are the benchmark's (benchmarks/diagnosis_twins.py, docs/diagnosis.md)."""
+import json
+
+import pytest
+
+from demcal.cli import main
+
+pytestmark = pytest.mark.yade
+LEVELS = "docs/measurements/2026-12-16-locate/levels.json"
+
+
+def test_twin_then_diagnose_names_the_concealed_hold_relaxation(tmp_path):
+    rec, truth = tmp_path / "rec", tmp_path / "truth" / "t.json"
+    assert main(["twin", "--config", "config/config.yaml", "--profile", "tiny", "--mechanism", "hold_relaxation",
+                 "--strength", "0.8", "--seed", "31", "--piles", "0", "--mats", "3", "--max-steps", "3",
+                 "--levels", LEVELS, "--out", str(rec), "--truth", str(truth)]) == 0
+    t = json.loads(truth.read_text())
+    assert t["concealment"]["peak"]["steps"]  # the peak was checked (and re-tuned where it moved)
+    out = tmp_path / "diag"
+    assert main(["diagnose", "--recordings", str(rec), "--out", str(out), "--config", "config/config.yaml",
+                 "--profile", "tiny", "--levels", LEVELS, "--seeds", "3", "--jobs", "1",
+                 "--mechanisms", "hold_relaxation", "compaction_bonds", "--parameters", "force_factor"]) == 0
+    d = json.loads((out / "diagnosis.json").read_text())
+    assert d["mismatch"], d["summary"]
+    assert ("compression", "force decay during the hold") in {(r["test"], r["segment"]) for r in d["located"]}
+    assert d["mechanism"] == "hold_relaxation", d["summary"]
+    assert d["fit_after"]["flagged"] <= 0.5 * d["fit_before"]["flagged"], d["summary"]
+    assert (out / "misfit.png").is_file() and d["figures"]["after"]
