@@ -130,3 +130,15 @@ def test_float_rounding_is_no_effect():
     off = np.array([2.2e-5, 2.2e-5, 2.2e-5])
     r = S.effect(off, off + np.array([0.0, 0.0, 1.4e-17]), 1.0)
     assert r["difference"] == 0.0 and r["z"] == 0.0
+
+
+def test_expected_directions_are_checked_against_the_measured_rows():
+    from demcal.diagnose.signatures import EXPECTED, SETTINGS, expectation_rows
+    assert set(EXPECTED) == set(SETTINGS)  # every mechanism documents at least one direction
+    rows = [{"mechanism": "hold_relaxation", "test": "compression", "segment": "force decay during the hold",
+             "difference": 0.2, "z": 5.0},
+            {"mechanism": "hold_relaxation", "test": "bending", "segment": "peak", "difference": 300.0, "z": 0.5}]
+    got = {(r["test"], r["segment"]): r["verdict"] for r in expectation_rows(rows)}
+    assert got == {("compression", "force decay during the hold"): "agrees, beyond noise",
+                   ("bending", "peak"): "opposite, within noise"}
+    assert expectation_rows([{**rows[0], "mechanism": "compaction_bonds"}])[0]["verdict"] == "not measured"

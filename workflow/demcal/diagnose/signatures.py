@@ -51,6 +51,44 @@ SETTINGS = {
 }
 
 
+# The documented direction of each mechanism on the segments it should move, from its physics
+# alone (written before these settings were measured; docs/mechanisms.md, "Signatures"): +1 the
+# segment rises with the mechanism on, -1 it falls. A segment not listed has no stated direction.
+EXPECTED = {
+    "particle_shape": {("pile", "repose angle"): (+1, "rods interlock and roll less than spheres: a steeper pile")},
+    "agglomerates": {("pile", "repose angle"): (+1, "bonded lumps act as large rough cohesive grains"),
+                     ("pile", "roughness"): (+1, "lumps stand out of the free surface")},
+    "consolidation_adhesion": {("pile", "repose angle"): (+1, "pull-off grows at contacts pressed in the pile"),
+                               ("bending", "peak"): (+1, "the mat's bonds take the consolidated pull-offs")},
+    "capillary_bridges": {("pile", "repose angle"): (+1, "liquid bridges add cohesion between grains"),
+                          ("pile", "crest"): (+1, "a cohesive pile keeps a higher crest")},
+    "hold_relaxation": {("compression", "force decay during the hold"): (+1, "contacts relax at constant ram position"),
+                        ("bending", "peak"): (-1, "bonds form from the relaxed, lower end-of-hold forces")},
+    "compaction_bonds": {("bending", "peak"): (+1, "stronger bonds break at a higher stress")},
+}
+
+
+def expectation_rows(rows: list[dict], threshold: float = 2.0) -> list[dict]:
+    """Measured signature rows against EXPECTED: one row per documented (mechanism, segment)
+    with the measured difference, z and a verdict: 'agrees' / 'opposite', 'beyond noise' when
+    |z| > threshold, else 'within noise'; 'not measured' when the rows lack it."""
+    by_key = {(r["mechanism"], r["test"], r["segment"]): r for r in rows}
+    mechs = list(dict.fromkeys(r["mechanism"] for r in rows))
+    out = []
+    for m in mechs:
+        for (test, seg), (sign, why) in EXPECTED.get(m, {}).items():
+            r = by_key.get((m, test, seg))
+            row = {"mechanism": m, "test": test, "segment": seg, "expected": "rises" if sign > 0 else "falls",
+                   "why": why}
+            if r is None or not np.isfinite(r["difference"]):
+                out.append({**row, "difference": float("nan"), "z": float("nan"), "verdict": "not measured"})
+                continue
+            way = "agrees" if np.sign(r["difference"]) == sign else "opposite"
+            size = "beyond noise" if abs(r["z"]) > threshold else "within noise"
+            out.append({**row, "difference": r["difference"], "z": r["z"], "verdict": f"{way}, {size}"})
+    return out
+
+
 def mechanism_config(cfg: dict, entry: dict | None) -> dict:
     """The study config with one more contact mechanism (validated: the schema fills its defaults)."""
     if entry is None:

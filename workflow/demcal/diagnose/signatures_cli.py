@@ -4,8 +4,9 @@
                       [--mechanisms NAME ...] [--tests repose bending] [--seed-base S] [--no-simulate]
 
 Runs and signatures are cached under DIR (demcal.diagnose.signatures); a second call with the
-same inputs simulates nothing. Writes DIR/signatures.csv (one row per mechanism x segment) and
-DIR/signatures.md (segment x mechanism, cells 'effect (z)', with the seed noise).
+same inputs simulates nothing. Writes DIR/signatures.csv (one row per mechanism x segment),
+DIR/expected.csv (each documented direction against the measured one) and DIR/signatures.md
+(segment x mechanism, cells 'effect (z)', with the seed noise; then the directions' table).
 """
 from __future__ import annotations
 
@@ -93,8 +94,14 @@ def run(args) -> int:
     df = pd.DataFrame(rows)[CSV_COLUMNS]
     out = Path(args.out)
     df.to_csv(out / "signatures.csv", index=False, float_format="%.6g")
-    (out / "signatures.md").write_text(table_markdown(df))
-    print(table_markdown(df))
+    from demcal.diagnose.signatures import expectation_rows
+    exp = pd.DataFrame(expectation_rows(rows))
+    exp.to_csv(out / "expected.csv", index=False, float_format="%.6g")
+    text = table_markdown(df) + "\nDocumented directions against the measured ones (z = difference / seed noise):\n\n" \
+        + exp[["mechanism", "test", "segment", "expected", "difference", "z", "verdict", "why"]].to_markdown(
+            index=False, floatfmt=".3g") + "\n"
+    (out / "signatures.md").write_text(text)
+    print(text)
     from demcal.diagnose.signatures import wall_seconds
     for m in dict.fromkeys(df["mechanism"]):
         for kind in dict.fromkeys(df.loc[df["mechanism"] == m, "test"].map({"pile": "repose"}).fillna("bending")):
