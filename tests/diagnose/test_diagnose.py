@@ -57,7 +57,7 @@ def test_hidden_mechanism_is_located_named_refitted_and_the_flagged_misfit_halve
     s = top["parameters"]["strength"]
     assert s["interval_95"][0] <= 1.0 + 1e-9 and s["value"] > 0.6
     assert result["fit_after"]["mechanism"] == "agglomerates"
-    assert result["fit_after"]["flagged"] <= 0.5 * result["fit_before"]["flagged"]
+    assert result["fit_after"]["flagged"] <= 0.5 * result["fit_before"]["flagged"] and result["confirmed"]
     assert result["held_out"]["test"] in ("pile", "compression", "bending") and result["held_out"]["passed"]
     # the mat-only candidate cannot explain the pile: it is not accepted
     other = next(c for c in result["candidates"] if c["name"] == "hold_relaxation")

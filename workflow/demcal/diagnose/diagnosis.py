@@ -31,6 +31,7 @@ from demcal.files import write_json_atomic
 
 MECHANISMS = tuple(sg.SETTINGS)
 STAGES = 5
+CONFIRM_RATIO = 0.5  # a named mechanism is confirmed when its re-simulated refit halves the flagged misfit
 
 
 @dataclass
@@ -306,7 +307,7 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
     log(f"located: {len(located)} of {len(rows)} rows flagged" + (": " + "; ".join(
         f"{r['test']}: {r['segment']} ({r['test_kind']}, adjusted p {r['p_adjusted']:.2g})" for r in located)
         if located else ""))
-    result = {"mismatch": bool(located), "located": located, "mechanism": None, "verdict": None,
+    result = {"mismatch": bool(located), "located": located, "mechanism": None, "verdict": None, "confirmed": None,
               "candidates": [], "fit_before": fit_before, "fit_after": None, "held_out": None,
               "located_summary": text, "not_weighed": t.left_out, "notes": [],
               "recordings": str(s.rec.folder), "recorded": s.rec.what(), "config": str(s.config),
@@ -351,9 +352,13 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
                                   "passed": None if held_test is None else bool(
                                       (top.held_out_gain or 0) > 0 or top.held_out_chi2 <= top.held_out_limit)}
             ratio = fit_a["flagged"] / fit_before["flagged"] if fit_before["flagged"] > 0 else float("nan")
+            result["confirmed"] = bool(ratio <= CONFIRM_RATIO)
             words.append(f"Re-simulated with {name} refitted: the misfit in the flagged segments went from "
                          f"{fit_before['flagged']:.1f} to {fit_a['flagged']:.1f} ({ratio:.0%} of before), overall "
-                         f"{fit_before['overall']:.1f} -> {fit_a['overall']:.1f} over {fit_a['n']} segments.")
+                         f"{fit_before['overall']:.1f} -> {fit_a['overall']:.1f} over {fit_a['n']} segments: "
+                         + ("confirmed (at least halved)." if result["confirmed"] else
+                            "NOT confirmed by re-simulation (not halved): read the name as a hypothesis, and check "
+                            "the refitted setting with more seeds."))
         words += [f"Note: {n}." for n in result["notes"]]
     result["summary"] = " ".join(w for w in words if w)
     result["runs"] = dict(s.counts)
