@@ -59,9 +59,10 @@ def test_hidden_mechanism_is_located_named_refitted_and_the_flagged_misfit_halve
     assert result["fit_after"]["mechanism"] == "agglomerates"
     assert result["fit_after"]["flagged"] <= 0.5 * result["fit_before"]["flagged"] and result["confirmed"]
     assert result["held_out"]["test"] in ("pile", "compression", "bending") and result["held_out"]["passed"]
-    # the mat-only candidate cannot explain the pile: it is not accepted
-    other = next(c for c in result["candidates"] if c["name"] == "hold_relaxation")
-    assert not other["accepted"]
+    # the mat-only candidate cannot explain the pile: not accepted, or (nothing flagged in the mat)
+    # not even measured, with the reason
+    other = [c for c in result["candidates"] if c["name"] == "hold_relaxation"]
+    assert (other and not other[0]["accepted"]) or "hold_relaxation" in result["not_measured"]
     assert "agglomerates" in result["summary"] and "misfit in the flagged segments" in result["summary"]
     on_disk = json.loads((tmp / "diag" / "diagnosis.json").read_text())
     assert on_disk["mechanism"] == "agglomerates"
@@ -158,3 +159,27 @@ def test_recordings_corrupted_as_real_ones_give_the_same_answer(tmp_path, mechan
     assert answers[0] == answers[1], answers
     if mechanism != "none":
         assert answers[0][2] == mechanism
+
+
+def test_a_parameter_error_is_called_so_without_paying_for_signatures(tmp_path):
+    """Recordings of the baseline model at another X9 (0.15 instead of the calibrated 0.544: the
+    fake's piles 16 deg flatter): re-tuning X9 absorbs it; no signature run is simulated."""
+    levels = json.loads(LEVELS.read_text())
+    levels["calibrated"]["X9"] = 0.15
+    other = tmp_path / "other_levels.json"
+    other.write_text(json.dumps(levels))
+    o = TwinOptions(config=None, profile="tiny", mechanism="none", strength=0.0, seed=4, out=tmp_path / "rec",
+                    truth=tmp_path / "truth" / "t.json", levels=other, conceal=False, piles=5, mats=3)
+    make_twin(o, simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    twin_fakes.CALLS.clear()
+    result = diagnose(options(tmp_path, o.out, parameters=["X9", "force_factor"]),
+                      simulate=twin_fakes.fake_simulate, log=lambda m: None)
+    assert result["mismatch"] and result["verdict"] == "parameter error" and result["mechanism"] is None
+    assert "re-tuning the baseline parameters" in result["summary"] and "parameter error" in result["summary"]
+    # the linear step (secant at +0.5 coded) undershoots; re-simulated Gauss-Newton steps find X9
+    steps = result["baseline_resimulated"]["steps"]
+    assert steps[-1]["baseline"]["X9"] == pytest.approx(0.15, abs=0.05)
+    # the baseline (3 seeds x 2 tests), the sensitivities (X9: 2 tests, force_factor: the mat) and the
+    # re-simulated baseline refits (both tests each step): no signature run
+    assert len(twin_fakes.CALLS) == result["runs"]["simulated"] == 6 + 9 + 6 * len(steps)
+    assert not result["candidates"]

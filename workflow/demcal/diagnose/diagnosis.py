@@ -3,8 +3,9 @@ re-simulation -> write.
 
 1. locate   the calibrated baseline, N seeds of each test the recordings need, against the recordings
             (demcal.diagnose.locate); nothing flagged: no mismatch, nothing more is simulated;
-2. weigh    the baseline parameters' sensitivities (demcal.diagnose.baseline) and every candidate's
-            signature (demcal.diagnose.signatures), on the same seeds, cached in CACHE;
+2. weigh    the baseline parameters' sensitivities (demcal.diagnose.baseline); when re-tuning them
+            does not absorb the misfit, the signature (demcal.diagnose.signatures) of every
+            candidate acting on a flagged test; on the same seeds, cached in CACHE;
 3. decide   demcal.diagnose.decide's rule on the weighed segments, one test held out (evidence.py);
 4. refit    the named mechanism (both, for a tie) at the decided strength and re-tuned baseline,
             simulated on the same seeds and located again; up to `refit_steps` Gauss-Newton steps
@@ -23,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from scipy import stats
 
 from demcal.diagnose import evidence as ev
 from demcal.diagnose import signatures as sg
@@ -145,9 +147,8 @@ def baseline_folders(s: Setup, runner: Runner) -> dict:
     return out
 
 
-def weigh(s: Setup, runner: Runner, t: ev.Table, base: dict, log) -> tuple[np.ndarray, dict, list[str]]:
-    """(J, {mechanism: signature per unit strength}, notes): every needed run in one batch."""
-    from demcal.diagnose import twin_setting as ts
+def sensitivities(s: Setup, runner: Runner, t: ev.Table, base: dict, log) -> tuple[np.ndarray, list[str]]:
+    """J (segments x baseline parameters, per coded unit) from one batch of shifted runs."""
     from demcal.diagnose.baseline import applied
     notes: list[str] = []
     shifted, batches = [], []
@@ -158,13 +159,8 @@ def weigh(s: Setup, runner: Runner, t: ev.Table, base: dict, log) -> tuple[np.nd
         for kind in [k for k in p.tests if k in s.kinds]:
             shifted.append((p, kind, len(batches)))
             batches.append(runner.plan(kind, cfg, lv, f"{p.name}{'+' if p.step > 0 else '-'}"))
-    sig_batches = {m: sg.batches(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=s.kinds) for m in s.mechanisms}
-    for m, per_kind in sig_batches.items():
-        for kind, pair in per_kind.items():
-            batches += pair
-    log(f"stage 2/{STAGES}: sensitivities of {', '.join(p.name for p in s.params)} and signatures of "
-        f"{', '.join(s.mechanisms)}")
-    done = runner.run(batches, "sensitivities and signatures")
+    log(f"stage 2/{STAGES}: sensitivities of {', '.join(p.name for p in s.params)}")
+    done = runner.run(batches, "sensitivities")
     J = np.zeros((len(t.keys), len(s.params)))
     for p, kind, b in shifted:
         rows = [{"test": seg.test, "segment": seg.name, **sg.effect(seg.sim, seg.rec, p.step)}
@@ -172,15 +168,41 @@ def weigh(s: Setup, runner: Runner, t: ev.Table, base: dict, log) -> tuple[np.nd
         col, missing = ev.line_up(t, rows, "per_unit")
         J[:, s.params.index(p)] += col
         notes += [f"sensitivity to {p.name} not measured at {x} (a seed had no value): taken as 0" for x in missing]
+    return J, notes
+
+
+KIND_OF_TEST = {"pile": "repose", "compression": "bending", "bending": "bending"}
+
+
+def worth_measuring(s: Setup, t: ev.Table) -> tuple[list[str], dict[str, str]]:
+    """The candidates whose signature is measured: those acting on a test with a flagged segment.
+    One acting on none of them has no gain there (decide's rule 3 needs half of it there), so it
+    is left out unmeasured, with the reason."""
+    flagged_kinds = {KIND_OF_TEST[k[0]] for k, f in zip(t.keys, t.flagged) if f}
+    keep = [m for m in s.mechanisms if set(sg.SETTINGS[m].tests) & flagged_kinds]
+    why = {m: f"acts on {', '.join(sg.SETTINGS[m].tests)} only, where nothing is flagged: it cannot explain the "
+              "flagged segments (not measured)" for m in s.mechanisms if m not in keep}
+    return keep, why
+
+
+def signatures_of(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], log) -> tuple[dict, list[str]]:
+    """{mechanism: signature per unit strength on the table's segments}, its runs in one batch."""
+    from demcal.diagnose import twin_setting as ts
+    notes: list[str] = []
+    batches = [pair for m in mechanisms
+               for per_kind in [sg.batches(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=s.kinds)]
+               for kind_pair in per_kind.values() for pair in kind_pair]
+    log(f"stage 2/{STAGES}: signatures of {', '.join(mechanisms)}")
+    runner.run(batches, "signatures")
     sigs = {}
-    for m in s.mechanisms:
+    for m in mechanisms:
         rows = sg.measure(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=s.kinds, simulate=False, log=log)
         st = sg.SETTINGS[m]
         top = ts.documented_range(m)[1]
         # per unit of the parameter -> per unit strength (1 = the top of the documented range)
         sigs[m], missing = ev.line_up(t, rows, "per_unit", scale=top - st.off)
         notes += [f"signature of {m} not measured at {x} (a seed had no value): taken as 0" for x in missing]
-    return J, sigs, notes
+    return sigs, notes
 
 
 def entry_at(m: str, strength: float) -> dict | None:
@@ -200,47 +222,55 @@ def entry_at(m: str, strength: float) -> dict | None:
     return entry
 
 
-def refit(s: Setup, runner: Runner, t: ev.Table, J, sig, m: str, cand, log, steps: int, before_flagged: float,
-          base: dict):
-    """Re-simulate the candidate at its decided setting; Gauss-Newton steps (same J and signature)
-    while the flagged misfit is not halved. Returns the record and the last runs' rows and folders."""
+def refit(s: Setup, runner: Runner, t: ev.Table, J, sig, m: str | None, a, b: float, log, steps: int,
+          base: dict, done, stage: int = 4):
+    """Re-simulate at a decided setting (mechanism m at strength b, or none: m None, the baseline
+    alone; baseline parameters at coded steps a), located again; Gauss-Newton steps on the same J
+    and signature while done(fit) is False. Returns the steps' record and the last runs' rows etc."""
     from scipy.optimize import lsq_linear
     from demcal.diagnose.baseline import applied
-    a, b = np.array(cand.fit.baseline_step, float), float(cand.fit.strength)
+    a = np.array(a, float)
+    sig = np.zeros(len(t.keys)) if sig is None else sig
     lower = np.array([p.lower for p in s.params])
     upper = np.array([p.upper for p in s.params])
     flagged_keys = [k for k, f in zip(t.keys, t.flagged) if f]
+    what = m or "the baseline parameters alone"
+    label = f"refit-{m}" if m else "refit-baseline"
     history = []
     for step in range(1, steps + 1):
         cfg, lv = applied(s.cfg, s.levels, s.params, a)
-        entry = entry_at(m, b)
+        entry = entry_at(m, b) if m else None
         cfg = sg.mechanism_config(cfg, entry)
-        log(f"stage 4/{STAGES}: refit {m}, step {step}/{steps}: strength {b:.3f}, "
+        log(f"stage {stage}/{STAGES}: refit of {what}, step {step}/{steps}: " + (f"strength {b:.3f}, " if m else "")
             + ", ".join(f"{p.name} {p.value(x):.4g}" for p, x in zip(s.params, a)))
         # a test that neither the mechanism nor a moved parameter acts on keeps the baseline's runs
         # (e.g. hold_relaxation's piles: no hold in a repose test, the same physics, only another chaos)
         rerun = [k for k in sorted(s.kinds, key=("repose", "bending").index)
-                 if k in sg.SETTINGS[m].tests or any(x != 0 and k in p.tests for p, x in zip(s.params, a))]
-        batches = [runner.plan(k, cfg, lv, f"refit-{m}", entry) for k in rerun]
+                 if (m and k in sg.SETTINGS[m].tests) or any(x != 0 and k in p.tests for p, x in zip(s.params, a))]
+        batches = [runner.plan(k, cfg, lv, label, entry) for k in rerun]
         folders: dict = {k: v for k, v in base.items() if k not in rerun}
-        for bb in runner.run(batches, f"refit of {m}, step {step}" + (
+        for bb in runner.run(batches, f"refit of {what}, step {step}" + (
                 f" (baseline runs kept for {', '.join(sorted(folders))}: nothing acting on it moved)" if folders else "")):
             folders.update(bb)
         rows, text, built, repose, bending = _located(s, folders, runner.o.alpha, log)
         fit = ev.misfit(rows, flagged_keys)
-        history.append({"step": step, "strength": b, "baseline_coded": a.tolist(), "fit": fit,
+        history.append({"step": step, "strength": b, "baseline_coded": a.tolist(),
+                        "baseline": {p.name: p.value(x) for p, x in zip(s.params, a)}, "fit": fit,
                         "folders": {k: [str(f) for f in v] for k, v in folders.items()}})
-        log(f"refit {m}, step {step}: flagged misfit {before_flagged:.1f} -> {fit['flagged']:.1f}")
-        if fit["flagged"] <= 0.5 * before_flagged or step == steps:
+        log(f"refit of {what}, step {step}: flagged misfit {fit['flagged']:.1f}, all {fit['overall']:.1f}")
+        if done(fit) or step == steps:
             return history, rows, text, built, repose, bending
         # the residual left, fitted again on the same linearisation from where we are
         t2 = ev.table(rows)
         r2, _ = ev.line_up(t, [{"test": k[0], "segment": k[1], "d": d} for k, d in zip(t2.keys, t2.residual)], "d")
-        A = np.column_stack([J, sig]) / t.se[:, None]
-        lo, hi = np.append(lower - a, -b), np.append(upper - a, 1.0 - b)
-        lo, hi = np.minimum(lo, 0.0), np.maximum(hi, 0.0)
-        d = lsq_linear(A, r2 / t.se, bounds=(lo, hi), method="bvls").x
-        a, b = a + d[:-1], float(np.clip(b + d[-1], 0.0, 1.0))
+        cols, lo, hi = [J], lower - a, upper - a
+        if m:
+            cols, lo, hi = [J, sig[:, None]], np.append(lo, -b), np.append(hi, 1.0 - b)
+        A = np.hstack(cols) / t.se[:, None]
+        d = lsq_linear(A, r2 / t.se, bounds=(np.minimum(lo, 0.0), np.maximum(hi, 0.0)), method="bvls").x
+        a = a + d[:len(s.params)]
+        if m:
+            b = float(np.clip(b + d[-1], 0.0, 1.0))
 
 
 def _intervals(s: Setup, t: ev.Table, J, sig, cand) -> dict:
@@ -290,7 +320,7 @@ def cannot_tell(s: Setup, t: ev.Table) -> list[str]:
 
 
 def diagnose(o: Options, *, simulate=None, log=print) -> dict:
-    from demcal.diagnose.decide import NAMED, TIE, decide
+    from demcal.diagnose.decide import NAMED, NO_MISMATCH, PARAMETER_ERROR, TIE, decide
     t0 = time.time()
     s = prepare(o, log)
     runner = Runner(s, o, log, simulate)
@@ -321,15 +351,38 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
         if not located:
             words.append("No structural mismatch: nothing differs beyond the noise, so no mechanism is sought.")
     else:
-        J, sigs, notes = weigh(s, runner, t, base, log)
+        J, notes = sensitivities(s, runner, t, base, log)
         result["notes"] += notes
         held_test = ev.held_out_test(t)
-        log(f"stage 3/{STAGES}: deciding among {', '.join(s.mechanisms)} on {len(t.keys)} segments "
-            f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
-        dec = decide(t.residual, t.se, t.names, baseline_sensitivity=J,
-                     baseline_lower=[p.lower for p in s.params], baseline_upper=[p.upper for p in s.params],
-                     signatures=sigs, flagged=t.flagged, held_out=None if held_test is None else t.mask(held_test),
-                     alpha=o.alpha)
+        common = dict(baseline_sensitivity=J, baseline_lower=[p.lower for p in s.params],
+                      baseline_upper=[p.upper for p in s.params], flagged=t.flagged,
+                      held_out=None if held_test is None else t.mask(held_test), alpha=o.alpha)
+        dec = decide(t.residual, t.se, t.names, signatures={}, **common)
+        sigs: dict = {}
+        if dec.verdict not in (NO_MISMATCH, PARAMETER_ERROR) and np.any(dec.baseline.baseline_step != 0):
+            # the linear baseline refit leaves a misfit: re-simulate it before blaming physics (the
+            # response is not linear over a large step)
+            limit = float(stats.chi2.ppf(1 - o.alpha, max(len(t.keys) - len(s.params), 1)))
+            hist, rows_b, *_ = refit(s, runner, t, J, None, None, dec.baseline.baseline_step, 0.0, log,
+                                     o.refit_steps, base, lambda fit: fit["overall"] <= limit, stage=2)
+            result["baseline_resimulated"] = {"steps": hist, "limit": limit}
+            if hist[-1]["fit"]["overall"] <= limit:
+                dec.verdict, dec.mechanism = PARAMETER_ERROR, None
+                dec.summary = (f"No structural mismatch shown: re-tuning the baseline parameters, re-simulated, "
+                               f"brings every weighed segment within noise (sum of squared standardised residuals "
+                               f"{fit_before['overall']:.1f} -> {hist[-1]['fit']['overall']:.1f}, below {limit:.1f}) "
+                               f"at " + ", ".join(f"{k} {v:.4g}" for k, v in hist[-1]["baseline"].items())
+                               + ": a parameter error, re-calibrate.")
+        if dec.verdict not in (NO_MISMATCH, PARAMETER_ERROR):  # re-tuning alone does not absorb it
+            measured, skipped = worth_measuring(s, t)
+            result["not_measured"] = skipped
+            sigs, notes = signatures_of(s, runner, t, measured, log) if measured else ({}, [])
+            result["notes"] += notes
+            log(f"stage 3/{STAGES}: deciding among {', '.join(measured) or 'no candidate'} on {len(t.keys)} segments "
+                f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
+            dec = decide(t.residual, t.se, t.names, signatures=sigs, **common)
+        else:
+            log(f"stage 3/{STAGES}: {dec.verdict}: no signature needed")
         result["verdict"], result["mechanism"] = dec.verdict, dec.mechanism
         result["candidates"] = [_candidate_dict(s, t, J, sigs, c) for c in dec.candidates]
         result["baseline_refit"] = {"chi2_linear": dec.baseline.chi2, "coded": dec.baseline.baseline_step.tolist()}
@@ -339,7 +392,8 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
             if dec.verdict in (NAMED, TIE) else []
         for c in refits:
             history, rows_a, text_a, built_a, repose_a, bending_a = refit(
-                s, runner, t, J, sigs[c.name], c.name, c, log, o.refit_steps, fit_before["flagged"], base)
+                s, runner, t, J, sigs[c.name], c.name, c.fit.baseline_step, c.fit.strength, log, o.refit_steps, base,
+                lambda fit: fit["flagged"] <= CONFIRM_RATIO * fit_before["flagged"])
             next(x for x in result["candidates"] if x["name"] == c.name)["resimulated"] = history
             if after is None:
                 after = (c.name, rows_a, built_a, repose_a, bending_a, history[-1]["fit"])
