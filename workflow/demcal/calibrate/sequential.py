@@ -1,0 +1,284 @@
+"""Sequential calibration: which settings to simulate next, and when the emulator's best setting is
+ready for the refine stage's verification (docs/calibration.md, "Sequential calibration").
+
+Pure functions of the runs so far (the history), deterministic given a seed:
+
+* **start**: with no history, a scrambled Sobol design of `start_settings` points in the box, each to
+  be run with `start_seeds` seeds; the replicates give the seed noise the emulator needs.
+* **acquisition**: the probability that the *mean* response at x lies in target +- tolerance under
+  the emulator, `hit` (default), or the expected improvement on |mean - target| over the best
+  setting so far, `ei`; maximised over a seeded Sobol candidate set plus the settings already run
+  (so a replicate is possible: two picks of one setting mean two seeds there).
+* **batch** of k settings per round (the `-j` of the caller): kriging believer, i.e. after each pick
+  the emulator is told a pretend run at the pick equal to its own prediction (kernel kept), which
+  shrinks its sd there; the next pick is the acquisition's maximum on that.
+* **stop**: the predicted hit set is the setting with the highest hit probability; when that
+  probability is >= `threshold` the point goes to the refine stage (`handover`), whose criterion
+  (the 95 % interval of its own mean inside target +- tolerance) decides `calibrated`.
+
+Settings are passed in actual units with the factor bounds; the emulator works in coded units.
+A `Round` is the JSON record one Snakemake checkpoint round would read and write.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+from scipy.stats import qmc
+
+from demcal.calibrate.emulator import Emulator
+from demcal.errors import UserError
+
+ACQUISITIONS = ("hit", "ei")
+CANDIDATES = 1024                 # Sobol candidates per round (a power of 2 keeps the set balanced)
+
+
+# ----------------------------------------------------------------------------- input checks
+
+
+def check_bounds(bounds) -> np.ndarray:
+    b = np.asarray(bounds, dtype=float)
+    if b.ndim != 2 or b.shape[1] != 2 or b.shape[0] < 1:
+        raise UserError(f"bounds: expected one (low, high) pair per factor, got shape {b.shape}")
+    if not np.all(np.isfinite(b)):
+        raise UserError("bounds: a bound is not finite")
+    bad = np.flatnonzero(b[:, 1] <= b[:, 0])
+    if bad.size:
+        i = int(bad[0])
+        raise UserError(f"bounds: factor {i} has low {b[i, 0]:g} >= high {b[i, 1]:g} (inverted or empty)")
+    return b
+
+
+def check_problem(target, tolerance, batch) -> None:
+    if not (isinstance(target, (int, float)) and math.isfinite(target)):
+        raise UserError(f"target: must be a finite number, got {target!r}")
+    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
+        raise UserError(f"tolerance: must be > 0, got {tolerance!r}")
+    if not (isinstance(batch, (int, np.integer)) and batch >= 1):
+        raise UserError(f"batch: must be an integer >= 1, got {batch!r}")
+
+
+def to_coded(x, bounds: np.ndarray) -> np.ndarray:
+    lo, hi = bounds[:, 0], bounds[:, 1]
+    return 2.0 * (np.asarray(x, dtype=float) - lo) / (hi - lo) - 1.0
+
+
+def to_actual(c, bounds: np.ndarray) -> np.ndarray:
+    lo, hi = bounds[:, 0], bounds[:, 1]
+    return lo + (np.asarray(c, dtype=float) + 1.0) * (hi - lo) / 2.0
+
+
+def history_arrays(history, bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Runs as (coded settings, responses). A run is a mapping with `setting` (actual units) and
+    `value`, or a (setting, value) pair."""
+    xs, ys = [], []
+    for i, run in enumerate(history):
+        setting, value = (run["setting"], run["value"]) if isinstance(run, dict) else run
+        setting = np.asarray(setting, dtype=float).ravel()
+        if setting.size != bounds.shape[0]:
+            raise UserError(f"history[{i}].setting: {setting.size} levels for {bounds.shape[0]} factors")
+        if value is None or not math.isfinite(float(value)):
+            raise UserError(f"history[{i}].value: response is {value!r} (leave a failed run out, do not pass NaN)")
+        if np.any((setting < bounds[:, 0] - 1e-9) | (setting > bounds[:, 1] + 1e-9)):
+            raise UserError(f"history[{i}].setting: {setting.tolist()} lies outside the bounds")
+        xs.append(to_coded(setting, bounds))
+        ys.append(float(value))
+    d = bounds.shape[0]
+    return np.array(xs).reshape(-1, d), np.array(ys)
+
+
+# ----------------------------------------------------------------------------- acquisition
+
+
+def hit_probability(mean, sd, target: float, tolerance: float) -> np.ndarray:
+    """P(target - tolerance <= mean response <= target + tolerance) with the mean ~ N(mean, sd^2)."""
+    sd = np.maximum(sd, 1e-12)
+    return stats.norm.cdf((target + tolerance - mean) / sd) - stats.norm.cdf((target - tolerance - mean) / sd)
+
+
+def expected_distance_improvement(mean, sd, target: float, best_distance: float) -> np.ndarray:
+    """E[max(0, best_distance - |f - target|)] with f ~ N(mean, sd^2), in closed form: the triangle
+    (d* - |z - T|) integrated against the normal density on [T - d*, T + d*]."""
+    sd = np.maximum(sd, 1e-12)
+    a, b, c = target - best_distance, target, target + best_distance
+    za, zb, zc = (a - mean) / sd, (b - mean) / sd, (c - mean) / sd
+    Phi, phi = stats.norm.cdf, stats.norm.pdf
+    rising = (mean - a) * (Phi(zb) - Phi(za)) - sd * (phi(zb) - phi(za))
+    falling = (c - mean) * (Phi(zc) - Phi(zb)) + sd * (phi(zc) - phi(zb))
+    return np.maximum(rising + falling, 0.0)
+
+
+def candidates(d: int, seed: int, extra: np.ndarray | None = None) -> np.ndarray:
+    pts = 2.0 * qmc.Sobol(d, scramble=True, seed=seed).random(CANDIDATES) - 1.0
+    return pts if extra is None or not len(extra) else np.vstack([extra, pts])
+
+
+def start_design(d: int, n_settings: int, seed: int) -> np.ndarray:
+    """Scrambled Sobol points in [-1, 1]^d (n a power of 2 keeps their balance)."""
+    return 2.0 * qmc.Sobol(d, scramble=True, seed=seed).random(n_settings) - 1.0
+
+
+def default_start_settings(d: int) -> int:
+    """At least 2 d settings, rounded up to a power of 2 (4 for 2 factors, 8 for 3 or 4)."""
+    return 1 << max(2, math.ceil(math.log2(2 * d)))
+
+
+# ----------------------------------------------------------------------------- the rule
+
+
+@dataclass
+class Assessment:
+    best_setting: list[float]        # actual units: the predicted hit set (highest hit probability)
+    best_coded: list[float]
+    hit_probability: float
+    predicted_mean: float
+    predicted_sd: float              # sd of the mean response there
+    noise_sd: float                  # pooled seed-to-seed sd
+    noise_df: int
+    runs: int
+    stop: bool                       # hit_probability >= threshold: hand over to verification
+
+
+def fit_emulator(history, bounds, seed: int = 0, noise_variance: float | None = None) -> Emulator:
+    b = check_bounds(bounds)
+    X, y = history_arrays(history, b)
+    if not len(y):
+        raise UserError("history: no runs yet")
+    return Emulator(seed=seed, noise_variance=noise_variance).fit(X, y)
+
+
+def assess(history, bounds, target: float, tolerance: float, threshold: float = 0.9, seed: int = 0,
+           emulator: Emulator | None = None) -> Assessment:
+    """Where the emulator expects a hit, how sure it is, and whether that is enough to verify."""
+    check_problem(target, tolerance, 1)
+    if not 0 < threshold < 1:
+        raise UserError(f"threshold: must lie in (0, 1), got {threshold!r}")
+    b = check_bounds(bounds)
+    em = emulator or fit_emulator(history, b, seed)
+    cand = candidates(b.shape[0], seed + 1, em.replicates.settings)
+    mean, sd, _ = em.predict(cand)
+    p = hit_probability(mean, sd, target, tolerance)
+    i = int(np.argmax(p))
+    return Assessment(to_actual(cand[i], b).tolist(), cand[i].tolist(), float(p[i]), float(mean[i]), float(sd[i]),
+                      em.noise_sd, em.replicates.noise_df, int(em.replicates.counts.sum()), bool(p[i] >= threshold))
+
+
+def propose(history, bounds, target: float, tolerance: float, batch: int, seed: int,
+            acquisition: str = "hit", start_settings: int | None = None, start_seeds: int = 2,
+            emulator: Emulator | None = None) -> list[list[float]]:
+    """The settings (actual units) to simulate next, one seed each; with no history, the start
+    design with every setting listed `start_seeds` times. A setting listed twice gets two seeds."""
+    check_problem(target, tolerance, batch)
+    b = check_bounds(bounds)
+    if acquisition not in ACQUISITIONS:
+        raise UserError(f"acquisition: one of {ACQUISITIONS}, got {acquisition!r}")
+    d = b.shape[0]
+    if not len(history):
+        n = start_settings or default_start_settings(d)
+        if n < 2 or start_seeds < 2:
+            raise UserError("start_settings and start_seeds: at least 2 each (the seed noise needs replicates)")
+        pts = start_design(d, n, seed)
+        return [to_actual(p, b).tolist() for p in pts for _ in range(start_seeds)]
+    em = emulator or fit_emulator(history, b, seed)
+    cand = candidates(d, seed + 1 + len(history), em.replicates.settings)
+    picks: list[np.ndarray] = []
+    believed = em
+    best_distance = _best_distance(em, target)
+    for _ in range(batch):
+        mean, sd, _ = believed.predict(cand)
+        score = (hit_probability(mean, sd, target, tolerance) if acquisition == "hit"
+                 else expected_distance_improvement(mean, sd, target, best_distance))
+        i = int(np.argmax(score))
+        picks.append(cand[i])
+        # kriging believer: pretend the pick was run and came out as predicted (kernel kept)
+        believed = believed.with_believed(cand[i][None, :], mean[i:i + 1])
+    return [to_actual(p, b).tolist() for p in picks]
+
+
+def _best_distance(em: Emulator, target: float) -> float:
+    """Smallest predicted |mean - target| among the settings already run (noisy-EI plug-in)."""
+    mean, _, _ = em.predict(em.replicates.settings)
+    return float(np.min(np.abs(mean - target)))
+
+
+def handover(emulator: Emulator, coded_point) -> dict:
+    """What the refine stage's RefinementRule needs in place of the response-surface optimum: a
+    start, the direction in which the emulator's mean rises fastest there, and its slope."""
+    g = emulator.gradient(coded_point)
+    norm = float(np.linalg.norm(g))
+    if not norm > 0:
+        raise UserError("handover: the emulator's mean is flat at the hit point; no refinement line")
+    return {"start": list(map(float, coded_point)), "direction": (g / norm).tolist(), "model_slope": norm}
+
+
+# ----------------------------------------------------------------------------- the round record
+
+
+@dataclass
+class Round:
+    """One round of a sequential calibration: what was proposed and (once run) what came back.
+    `runs` holds {"setting": [...actual...], "seed": int, "value": float} per finished run."""
+    index: int
+    target: float
+    tolerance: float
+    bounds: list[list[float]]
+    seed: int
+    proposed: list[list[float]]
+    seeds: list[int] = field(default_factory=list)
+    runs: list[dict] = field(default_factory=list)
+    assessment: dict | None = None   # the stop rule on the history up to and including this round
+
+    def to_json(self, path=None) -> str:
+        text = json.dumps(asdict(self), indent=2)
+        if path is not None:
+            Path(path).write_text(text + "\n")
+        return text
+
+    @classmethod
+    def from_json(cls, source) -> "Round":
+        text = Path(source).read_text() if isinstance(source, Path) or (
+            isinstance(source, str) and not source.lstrip().startswith("{")) else source
+        raw = json.loads(text)
+        return cls(**raw)
+
+
+def history_of(rounds: list[Round]) -> list[dict]:
+    """All finished runs of the rounds, in order: the history `propose` and `assess` read."""
+    return [run for r in rounds for run in r.runs]
+
+
+def next_seeds(rounds: list[Round], n: int, seed_base: int) -> list[int]:
+    """Fresh seeds for n runs: every run gets a seed of its own (seed_base + 1, + 2, ...), so the
+    seed noise is independent between runs, as the emulator assumes."""
+    used = sum(len(r.proposed) for r in rounds)
+    return [seed_base + used + i + 1 for i in range(n)]
+
+
+def run_sequential(simulate, bounds, target: float, tolerance: float, batch: int, seed: int,
+                   max_runs: int = 60, threshold: float = 0.9, acquisition: str = "hit",
+                   start_settings: int | None = None, start_seeds: int = 2, seed_base: int = 0):
+    """Drive the rule with `simulate(setting_actual, seed) -> value` until the stop rule fires or
+    the next round would exceed max_runs. Returns (last Assessment, rounds)."""
+    rounds: list[Round] = []
+    b = check_bounds(bounds)
+    em = None
+    while True:
+        history = history_of(rounds)
+        # the emulator fitted after the last round (seeded with the next round's seed) serves both
+        # that round's stop rule and this proposal: the same as propose(history, ..., seed + k)
+        proposed = propose(history, b, target, tolerance, batch, seed + len(rounds), acquisition,
+                           start_settings, start_seeds, emulator=em)
+        if len(history) + len(proposed) > max_runs:
+            return (rounds[-1].assessment if rounds else None), rounds
+        seeds = next_seeds(rounds, len(proposed), seed_base)
+        runs = [{"setting": s, "seed": k, "value": float(simulate(np.asarray(s), k))} for s, k in zip(proposed, seeds)]
+        r = Round(len(rounds), target, tolerance, b.tolist(), seed + len(rounds), proposed, seeds, runs)
+        rounds.append(r)
+        em = fit_emulator(history_of(rounds), b, seed + len(rounds))
+        r.assessment = asdict(assess(history_of(rounds), b, target, tolerance, threshold, seed + len(rounds), em))
+        if r.assessment["stop"]:
+            return r.assessment, rounds
