@@ -150,6 +150,8 @@ def test_bad_posterior_input_is_a_user_error():
         Response("angle", em, math.nan, 1.0)
     with pytest.raises(UserError, match="bounds"):
         sample_posterior([Response("angle", em, 37.0, 1.0)], FACTORS, [[1, -1], [-1, 1]])
+    with pytest.raises(UserError, match="number of factors"):
+        sample_posterior([Response("angle", em, 37.0, 1.0)], ["x1", "x2", "x3"], [[-1, 1]] * 3)
     with pytest.raises(UserError, match="effective sample size"):
         # a target far outside what the box reaches, measured to 0.01 deg: a handful of points carry it
         sample_posterior([Response("angle", em, 60.0, 0.01)], FACTORS, BOX, n_points=1024)

@@ -150,5 +150,7 @@ def test_a_nan_response_in_the_history_is_a_user_error_naming_the_run():
     history = [{"setting": [0.0, 0.0], "value": 30.0}, {"setting": [0.0, 0.0], "value": math.nan}]
     with pytest.raises(UserError, match=r"history\[1\]\.value"):
         propose(history, BOUNDS, TARGET, 2.0, batch=1, seed=0)
+    with pytest.raises(UserError, match=r"history\[1\]\.value"):
+        propose([history[0], {"setting": [0.0, 0.0], "value": None}], BOUNDS, TARGET, 2.0, batch=1, seed=0)
     with pytest.raises(UserError, match=r"history\[0\]\.setting"):
         propose([{"setting": [3.0, 0.0], "value": 30.0}], BOUNDS, TARGET, 2.0, batch=1, seed=0)

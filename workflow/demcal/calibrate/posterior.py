@@ -141,6 +141,11 @@ def sample_posterior(responses: list[Response], factors: list[str], bounds, n_po
     d = len(factors)
     if b.shape != (d, 2) or np.any(b[:, 1] <= b[:, 0]):
         raise UserError(f"bounds: expected {d} (low < high) pairs for factors {factors}")
+    for r in responses:
+        try:
+            r.emulator.predict(np.zeros((1, d)))
+        except ValueError:
+            raise UserError(f"{r.name}: its emulator was fitted on another number of factors than {factors}") from None
     X = 2.0 * qmc.Sobol(d, scramble=True, seed=seed).random(n_points) - 1.0
     logw = np.sum([r.log_likelihood(X) for r in responses], axis=0)
     w = np.exp(logw - np.max(logw))

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -53,10 +54,14 @@ def check_bounds(bounds) -> np.ndarray:
     return b
 
 
+def _is_number(v) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+
+
 def check_problem(target, tolerance, batch) -> None:
-    if not (isinstance(target, (int, float)) and math.isfinite(target)):
+    if not _is_number(target):
         raise UserError(f"target: must be a finite number, got {target!r}")
-    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
+    if not (_is_number(tolerance) and tolerance > 0):
         raise UserError(f"tolerance: must be > 0, got {tolerance!r}")
     if not (isinstance(batch, (int, np.integer)) and batch >= 1):
         raise UserError(f"batch: must be an integer >= 1, got {batch!r}")
@@ -81,7 +86,7 @@ def history_arrays(history, bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]
         setting = np.asarray(setting, dtype=float).ravel()
         if setting.size != bounds.shape[0]:
             raise UserError(f"history[{i}].setting: {setting.size} levels for {bounds.shape[0]} factors")
-        if value is None or not math.isfinite(float(value)):
+        if not _is_number(value):
             raise UserError(f"history[{i}].value: response is {value!r} (leave a failed run out, do not pass NaN)")
         if np.any((setting < bounds[:, 0] - 1e-9) | (setting > bounds[:, 1] + 1e-9)):
             raise UserError(f"history[{i}].setting: {setting.tolist()} lies outside the bounds")
