@@ -84,6 +84,15 @@ def test_same_seed_same_proposals_and_another_seed_other_ones():
     assert nxt == propose(history, BOUNDS, TARGET, 2.0, batch=3, seed=7)
 
 
+def test_min_spacing_keeps_the_picks_of_one_batch_apart():
+    rng = np.random.default_rng(3)
+    start = propose([], BOUNDS, TARGET, 2.0, batch=2, seed=3)
+    history = [{"setting": s, "value": float(angle(s)[0] + rng.normal(0, NOISE_SD))} for s in start]
+    picks = np.array(propose(history, BOUNDS, TARGET, 2.0, batch=4, seed=3, min_spacing=0.3))
+    gaps = [np.linalg.norm(a - b) for i, a in enumerate(picks) for b in picks[i + 1:]]
+    assert min(gaps) >= 0.3
+
+
 def test_start_design_replicates_every_setting_and_stays_in_the_box():
     bounds = [[0.3, 0.7], [0.01, 0.05], [100.0, 300.0]]
     start = propose([], bounds, 37.0, 2.0, batch=2, seed=1)

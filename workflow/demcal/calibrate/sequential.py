@@ -174,9 +174,11 @@ def assess(history, bounds, target: float, tolerance: float, threshold: float = 
 
 def propose(history, bounds, target: float, tolerance: float, batch: int, seed: int,
             acquisition: str = "hit", start_settings: int | None = None, start_seeds: int = 2,
-            emulator: Emulator | None = None) -> list[list[float]]:
+            emulator: Emulator | None = None, min_spacing: float = 0.0) -> list[list[float]]:
     """The settings (actual units) to simulate next, one seed each; with no history, the start
-    design with every setting listed `start_seeds` times. A setting listed twice gets two seeds."""
+    design with every setting listed `start_seeds` times. A setting listed twice gets two seeds.
+    min_spacing > 0 (coded units) keeps the picks of one batch that far apart (a local penalty on
+    top of the kriging believer, which at a large seed noise mostly picks one setting twice)."""
     check_problem(target, tolerance, batch)
     b = check_bounds(bounds)
     if acquisition not in ACQUISITIONS:
@@ -197,6 +199,8 @@ def propose(history, bounds, target: float, tolerance: float, batch: int, seed: 
         mean, sd, _ = believed.predict(cand)
         score = (hit_probability(mean, sd, target, tolerance) if acquisition == "hit"
                  else expected_distance_improvement(mean, sd, target, best_distance))
+        for p in picks:
+            score = np.where(np.linalg.norm(cand - p, axis=1) < min_spacing, -np.inf, score)
         i = int(np.argmax(score))
         picks.append(cand[i])
         # kriging believer: pretend the pick was run and came out as predicted (kernel kept)
@@ -265,7 +269,8 @@ def next_seeds(rounds: list[Round], n: int, seed_base: int) -> list[int]:
 
 def run_sequential(simulate, bounds, target: float, tolerance: float, batch: int, seed: int,
                    max_runs: int = 60, threshold: float = 0.9, acquisition: str = "hit",
-                   start_settings: int | None = None, start_seeds: int = 2, seed_base: int = 0):
+                   start_settings: int | None = None, start_seeds: int = 2, seed_base: int = 0,
+                   min_spacing: float = 0.0):
     """Drive the rule with `simulate(setting_actual, seed) -> value` until the stop rule fires or
     the next round would exceed max_runs. Returns (last Assessment, rounds)."""
     rounds: list[Round] = []
@@ -276,7 +281,7 @@ def run_sequential(simulate, bounds, target: float, tolerance: float, batch: int
         # the emulator fitted after the last round (seeded with the next round's seed) serves both
         # that round's stop rule and this proposal: the same as propose(history, ..., seed + k)
         proposed = propose(history, b, target, tolerance, batch, seed + len(rounds), acquisition,
-                           start_settings, start_seeds, emulator=em)
+                           start_settings, start_seeds, emulator=em, min_spacing=min_spacing)
         if len(history) + len(proposed) > max_runs:
             return (rounds[-1].assessment if rounds else None), rounds
         seeds = next_seeds(rounds, len(proposed), seed_base)
