@@ -63,6 +63,7 @@ def coverage(n_draws=100, two_responses=False, response_class=Response):
 
 
 def test_nominal_90_percent_intervals_cover_the_truth_in_at_least_85_of_100_draws():
+    """Measured 2026-12-16: x1 91, x2 89 of 100, 90 across the ridge."""
     per_factor, along = coverage()
     assert np.all(per_factor >= 85), per_factor
     assert along >= 85, along          # the across-ridge direction: the one the angle identifies
@@ -75,7 +76,8 @@ def test_the_coverage_check_fails_when_the_emulator_sd_is_left_out():
     assert min(per_factor.min(), along) < 85, (per_factor, along)
 
 
-def test_with_the_bending_strength_too_the_intervals_still_cover_and_are_narrower():
+def test_with_the_bending_strength_too_the_intervals_still_cover():
+    """Measured 2026-12-16: x1 92, x2 92 of 100, 88 along the best-identified direction."""
     per_factor, along = coverage(two_responses=True)
     assert np.all(per_factor >= 85), per_factor
     assert along >= 85, along
