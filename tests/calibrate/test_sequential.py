@@ -23,17 +23,20 @@ def runs_of(rounds):
     return len(history_of(rounds))
 
 
-def test_reaches_a_truly_on_target_setting_in_a_median_of_at_most_25_runs_at_5_deg():
+@pytest.mark.parametrize("target", [TARGET, 30.0])
+def test_reaches_a_truly_on_target_setting_in_a_median_of_at_most_25_runs_at_5_deg(target):
     """Tolerance 5 deg (the tiny CI study's, the one this seed spread allows): over 10 draws the stop
     rule (hit probability >= 0.9) fires in a median of <= 25 runs, and the setting it hands over
-    has a true mean within tolerance in at least 8 of 10 (the rule claims 90 %)."""
+    has a true mean within tolerance in at least 8 of 10 (the rule claims 90 %). Target 37.36 puts
+    the on-target band through the centre of the box, 30 near its x1 = -1 edge. Measured
+    2026-12-16: medians 8 and 14 runs, 10 and 9 of 10 truly on target."""
     runs, on_target = [], 0
     for k in range(10):
-        a, rounds = run_sequential(simulator(np.random.default_rng(100 + k)), BOUNDS, TARGET, 5.0,
+        a, rounds = run_sequential(simulator(np.random.default_rng(100 + k)), BOUNDS, target, 5.0,
                                    batch=2, seed=k, max_runs=60)
         assert a["stop"], f"draw {k} spent 60 runs without stopping"
         runs.append(runs_of(rounds))
-        on_target += abs(angle(a["best_coded"])[0] - TARGET) <= 5.0
+        on_target += abs(angle(a["best_coded"])[0] - target) <= 5.0
     assert np.median(runs) <= 25, runs
     assert on_target >= 8, on_target
 
