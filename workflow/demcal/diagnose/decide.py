@@ -158,7 +158,11 @@ def decide(residual, se, names, *, baseline_sensitivity, baseline_lower, baselin
                    f"chi2 from {base.chi2:.1f} to {top.fit.chi2:.1f} (dAIC {top.d_aic:.1f}), "
                    f"{100 * top.flagged_share:.0f} % of the gain in the flagged segments"
                    + ("" if top.held_out_gain is None else
-                      f", and it improves the held-out test by {top.held_out_gain:.1f}") + ".")
+                      f", and it improves the held-out test's prediction by {top.held_out_gain:.1f} in chi2"
+                      if top.held_out_gain > 0 else
+                      f", and it predicts the held-out test within its noise (prediction chi2 {top.held_out_chi2:.1f} "
+                      f"<= {top.held_out_limit:.1f}; no better than the baseline there, which it does not act on "
+                      f"or only slightly)") + ".")
     return dec
 
 

@@ -300,9 +300,11 @@ def _candidate_dict(s, t, J, sigs, c) -> dict:
             "held_out": {"gain": c.held_out_gain, "prediction_chi2": c.held_out_chi2, "limit": c.held_out_limit}}
 
 
-def cannot_tell(s: Setup, t: ev.Table) -> list[str]:
+def cannot_tell(s: Setup, t: ev.Table, rows: list[dict]) -> list[str]:
     """What numbers alone cannot tell (said in the summary)."""
     out = []
+    strength = next((r for r in rows if (r["test"], r["segment"]) == ("bending", "strength")
+                     and r["test_kind"] == "standardised residual" and "sim_mean" in r), None)
     p = len(s.params)
     if len(t.keys) <= p:
         out.append(f"From {len(t.keys)} recorded number(s) and {p} re-tunable baseline parameters "
@@ -312,10 +314,14 @@ def cannot_tell(s: Setup, t: ev.Table) -> list[str]:
     if not s.rec.photos and s.rec.angle_deg is not None:
         out.append("The pile is known by its angle only: the flanks, crest and toe of a photo are not compared.")
     if s.rec.bending_strength_Pa is not None and not s.rec.bending_curves and not s.rec.compression_curves:
-        out.append("The mat is known by its bending strength only: whether a shortfall there is consolidation-"
-                   "dependent adhesion (what the paper's authors suspected) or a bond-strength parameter cannot be "
-                   "told from one number; the compression curve's hold decay and the bending curve's stiffness and "
-                   "pre-peak can tell them apart (docs/mechanisms.md, Signatures).")
+        measured = "" if strength is None else (
+            f" (here recorded {strength['rec_mean']:.0f} Pa against {strength['sim_mean']:.0f} Pa simulated, "
+            f"{(strength['sim_mean'] / strength['rec_mean'] - 1):+.0%}, {abs(strength['statistic']):.2f} standard errors: "
+            + ("within the seed noise" if not strength["flagged"] else "beyond the noise") + ")")
+        out.append("The mat is known by its bending strength only" + measured + ": whether a shortfall there is "
+                   "consolidation-dependent adhesion (what the paper's authors suspected) or a bond-strength "
+                   "parameter cannot be told from one number; the compression curve's hold decay and the bending "
+                   "curve's stiffness and pre-peak can tell them apart (docs/mechanisms.md, Signatures).")
     return out
 
 
@@ -347,7 +353,7 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
     after = None
     if o.locate_only or not located:
         result["verdict"] = "located only" if o.locate_only else "no structural mismatch"
-        words = text + cannot_tell(s, t)
+        words = text + cannot_tell(s, t, rows)
         if not located:
             words.append("No structural mismatch: nothing differs beyond the noise, so no mechanism is sought.")
     else:
@@ -387,7 +393,7 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
         result["candidates"] = [_candidate_dict(s, t, J, sigs, c) for c in dec.candidates]
         result["baseline_refit"] = {"chi2_linear": dec.baseline.chi2, "coded": dec.baseline.baseline_step.tolist()}
         result["separating_segment"] = dec.separating_segment
-        words = text + [dec.summary] + cannot_tell(s, t)
+        words = text + [dec.summary] + cannot_tell(s, t, rows)
         refits = [c for c in dec.candidates if c.accepted][: (2 if dec.verdict == TIE else 1)] \
             if dec.verdict in (NAMED, TIE) else []
         for c in refits:
