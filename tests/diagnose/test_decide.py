@@ -112,3 +112,21 @@ def test_bad_input_names_what_is_wrong():
         run(np.zeros(N), np.zeros(N), J, sigs)
     with pytest.raises(UserError, match="signature of agglomerates"):
         run(np.zeros(N), se, J, {**sigs, "agglomerates": np.zeros(3)})
+
+
+def test_held_out_test_profiles_out_a_parameter_only_it_constrains():
+    """Seen on a YADE twin (2026-12-16): hold relaxation flagged in the compression test, the
+    bending test held out, and the bonds' force_factor acting on the bending peak only. The twin
+    had concealed the mechanism's peak drop with force_factor; refitted without the bending test,
+    force_factor is unconstrained, and taken at its calibrated value the mechanism 'predicted' the
+    concealed peak badly. Profiled out on the held-out test, the prediction is the mechanism's."""
+    se = np.ones(8)
+    mech = np.array([40.0, 0, 0, 0, -5.0, 0, 0, 0])  # hold decay up; bending peak down
+    J = np.zeros((8, 1))
+    J[4, 0] = 5.0  # force_factor: the bending peak only
+    r = mech * 1.0 + J[:, 0] * 1.0 + np.array([0.3, -0.2, 0.1, 0.4, -0.1, 0.2, -0.3, 0.1])  # peak concealed
+    held = np.array([False] * 4 + [True] * 4)
+    flagged = np.array([True] + [False] * 7)
+    d = decide(r, se, [f"s{i}" for i in range(8)], baseline_sensitivity=J, baseline_lower=[-0.75],
+               baseline_upper=[3.0], signatures={"hold_relaxation": mech}, flagged=flagged, held_out=held)
+    assert d.verdict == NAMED and d.mechanism == "hold_relaxation", d.summary

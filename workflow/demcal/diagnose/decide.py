@@ -22,7 +22,8 @@ The rule, fixed before any twin was diagnosed (docs/diagnosis.md, "Deciding"):
    better than the baseline refitted the same way, or within that test's noise and the refit's own
    uncertainty (prediction chi2 below the chi2(n_held) (1 - alpha) quantile; a test the mechanism
    does not act on cannot improve): the
-   gain is not bought by fitting the noise of the segments it was fitted to.
+   gain is not bought by fitting the noise of the segments it was fitted to. A baseline parameter
+   that only the held-out test constrains is fitted on it (profiled out), not predicted.
 4. Two accepted candidates within `TIE_AIC` (2) of each other are a **tie**: it is reported with the
    segment that separates their signatures most (in units of its noise), i.e. the recording to take.
 5. Accepted none while rule 1 did not hold: **unexplained** (a mismatch no mechanism in the library
@@ -175,14 +176,25 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
     held_gain, held_ok, chi2_held, limit = None, True, None, None
     if held is not None and held.any() and (~held).any():
         keep = ~held
-        b0 = _fit(r[keep], se[keep], J[keep], lower, upper)
-        b1 = _fit(r[keep], se[keep], J[keep], lower, upper, s[keep])
-        pred0 = r[held] - J[held] @ b0.baseline_step
-        pred1 = r[held] - J[held] @ b1.baseline_step - s[held] * b1.strength
+        lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+        # a baseline parameter that moves none of the kept segments but the held-out test (e.g. the
+        # bonds' force_factor when the mat is held out) is not predicted by the refit: it is fitted
+        # on the held-out test itself (profiled out), so the check is of the mechanism's prediction
+        # and not of an arbitrary value of that parameter
+        nuis = (np.abs(J[keep]).sum(axis=0) == 0) & (np.abs(J[held]).sum(axis=0) > 0)
+        own = ~nuis
+        b0 = _fit(r[keep], se[keep], J[keep][:, own], lo[own], hi[own])
+        b1 = _fit(r[keep], se[keep], J[keep][:, own], lo[own], hi[own], s[keep])
+        pred0 = r[held] - J[held][:, own] @ b0.baseline_step
+        pred1 = r[held] - J[held][:, own] @ b1.baseline_step - s[held] * b1.strength
+        if nuis.any():
+            Jn = J[held][:, nuis]
+            pred0 = pred0 - Jn @ _fit(pred0, se[held], Jn, lo[nuis], hi[nuis]).baseline_step
+            pred1 = pred1 - Jn @ _fit(pred1, se[held], Jn, lo[nuis], hi[nuis]).baseline_step
         held_gain = float(((pred0 / se[held]) ** 2).sum() - ((pred1 / se[held]) ** 2).sum())
-        X = np.column_stack([J, s])
+        X = np.column_stack([J[:, own], s])
         chi2_held = _prediction_chi2(pred1, se[held], X[keep] / se[keep, None], X[held])
-        limit = float(stats.chi2.ppf(1 - alpha, int(held.sum())))
+        limit = float(stats.chi2.ppf(1 - alpha, max(int(held.sum()) - int(nuis.sum()), 1)))
         held_ok = held_gain > 0 or chi2_held <= limit
     reasons = []
     if d_aic < AIC_GAIN:
