@@ -7,8 +7,8 @@ truth kept apart), then `demcal diagnose` on its recordings folder, and a table 
     .venv/bin/python benchmarks/diagnosis_twins.py --table-only      # the table of the finished cases
 
 Cases (CASES below): the six library mechanisms at two strengths each, three null twins (the
-baseline model through the same measurement) and one effect outside the library (particle-wall
-friction up). A finished twin (its truth file) and a finished diagnosis (its diagnosis.json) are
+baseline model through the same measurement) and effects outside the library (particle-wall
+friction up, particle-wall adhesion up). A finished twin (its truth file) and a finished diagnosis (its diagnosis.json) are
 reused, so the benchmark resumes where it stopped; every diagnosis shares one run cache
 (DIR/cache), so the baseline, its sensitivities and the signatures are paid once.
 The diagnosis never sees the truth: it gets the recordings folder only; the table joins them after.
@@ -43,6 +43,9 @@ CASES = {
     "particle_shape-0.8": ("particle_shape", 0.8, 8), "particle_shape-0.5": ("particle_shape", 0.5, 18),
     "capillary_bridges-0.8": ("capillary_bridges", 0.8, 9), "capillary_bridges-0.5": ("capillary_bridges", 0.5, 19),
     "outside-wall_friction-0.8": ("wall_friction", 0.8, 10),
+    # wall_friction moved nothing beyond the noise (2026-12-16): the case the verdict needs is one the
+    # recordings see; wall_friction stays in the table with its result
+    "outside-wall_adhesion-0.8": ("wall_adhesion", 0.8, 11),
 }
 COLUMNS = ["case", "true", "strength", "named", "verdict", "correct", "located", "misfit_flagged_before",
            "misfit_flagged_after", "reduction", "twin_wall_s", "twin_cpu_s", "diagnosis_wall_s", "diagnosis_cpu_s",

@@ -79,12 +79,20 @@ optimisation:
 
 # the verification seeds spread by 2.0 deg (3 seeds, 2026-12-15): +-1 deg would need ~36 seeds at
 # ~150 s each, +-2 deg ~9
+# Calibrated by the sequential search (docs/calibration.md, "Sequential calibration"): a Gaussian-
+# process emulator over X2, X3, X5 chooses 2 runs a round from a 16-run Sobol start until its best
+# setting is likely within 33 +- 2 deg, then the refine stage verifies it. `method: pb_bbd` runs the
+# paper's path instead (PB-8 -> BBD-15 -> optimum -> verification; calibrated 2026-12-15 in 48 runs).
 calibration:
+  method: sequential
   refine: true
   tolerance_deg: 2.0
   max_runs: 40
   first_seeds: 4
   max_seeds: 24
+  sequential:
+    batch: 2
+    max_runs: 40
 
 verification:
   seeds: [3001, 3002, 3003]

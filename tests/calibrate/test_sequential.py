@@ -166,3 +166,37 @@ def test_a_nan_response_in_the_history_is_a_user_error_naming_the_run():
         propose([history[0], {"setting": [0.0, 0.0], "value": None}], BOUNDS, TARGET, 2.0, batch=1, seed=0)
     with pytest.raises(UserError, match=r"history\[0\]\.setting"):
         propose([{"setting": [3.0, 0.0], "value": 30.0}], BOUNDS, TARGET, 2.0, batch=1, seed=0)
+
+
+def test_decide_takes_the_decisions_run_sequential_takes():
+    """The workflow's checkpoint (one `decide` per round, on the runs before it) and the in-process
+    loop take the same decisions: same settings, same seeds, same hand-over."""
+    from demcal.calibrate.sequential import Settings, decide
+    sim = simulator(np.random.default_rng(21))
+    a, rounds = run_sequential(sim, BOUNDS, TARGET, 5.0, batch=2, seed=4, max_runs=30, seed_base=700)
+    s = Settings(batch=2, seed=4, max_runs=30, seed_base=700)
+    for k, r in enumerate(rounds):
+        d = decide(history_of(rounds[:k]), k, BOUNDS, TARGET, 5.0, s)
+        assert d["action"] == "simulate" and d["settings"] == r.proposed and d["seeds"] == r.seeds
+    last = decide(history_of(rounds), len(rounds), BOUNDS, TARGET, 5.0, s)
+    assert last["action"] == "handover" and last["assessment"] == a
+    assert last["reason"] == ("threshold" if a["stop"] else "max_runs")
+    assert last["best_setting"] == a["best_setting"] and len(last["line"]["direction"]) == 2
+
+
+def test_decide_refuses_a_budget_below_its_start_design():
+    from demcal.calibrate.sequential import Settings, decide
+    with pytest.raises(UserError, match="max_runs"):
+        decide([], 0, BOUNDS, TARGET, 5.0, Settings(max_runs=3))
+
+
+def test_history_from_run_files_names_a_run_that_lacks_the_searched_factors(tmp_path):
+    from demcal.calibrate.sequential_files import history_of as files_history
+    d = {"round": 0, "action": "simulate", "seeds": [7001], "settings": [[0.5, 0.4]]}
+    good = {"factor_levels": {"X9": 0.5, "X10": 0.4}, "angle_deg": 36.0, "seed": 7001}
+    h = files_history([d], ["X9", "X10"], "angle_deg", read=lambda p: good)
+    assert h == [{"setting": [0.5, 0.4], "seed": 7001, "value": 36.0, "round": 0}]
+    with pytest.raises(UserError, match=r"results/sequential/runs/0/7001/result.json.*X10"):
+        files_history([d], ["X9", "X10"], "angle_deg", read=lambda p: {"factor_levels": {"X9": 0.5}, "angle_deg": 3})
+    with pytest.raises(UserError, match="angle_deg is None"):
+        files_history([d], ["X9", "X10"], "angle_deg", read=lambda p: {**good, "angle_deg": None})

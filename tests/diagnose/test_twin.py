@@ -233,3 +233,12 @@ def test_mats_only_twin_records_no_pile(tmp_path):
     assert {k for k, _ in twin_fakes.CALLS} == {"bending"} and "angle_deg" not in truth["recorded"]
     with pytest.raises(UserError, match="--piles 0"):
         make_twin(options(tmp_path, piles=0, bending=False), simulate=twin_fakes.no_simulation)
+
+
+def test_out_of_library_wall_adhesion_raises_only_the_wall_pairs_surface_energy(cfg):
+    assert ts.mechanism_entry("wall_adhesion", 0.8, cfg) is None
+    pairs = ts.outside_pairs("wall_adhesion", 0.8, cfg)
+    assert set(pairs) == {"RHB-steel", "RRS-steel"}
+    for p in pairs:
+        assert set(pairs[p]) == {"surface_energy"}
+        assert pairs[p]["surface_energy"] == pytest.approx(cfg["contact"]["pairs"][p]["surface_energy"] + 0.8)

@@ -86,6 +86,18 @@ CASES = {
     "factor_id_reads_as_interaction": (_set("factors.X1X2", dict(BASE["factors"]["X1"])), "X1X2"),
     "runtime_of_unknown_profile": (_set("job_runtime_min", {"tiny": 10, "huge": 60}), "job_runtime_min.huge"),
     "runtime_zero_minutes": (_set("job_runtime_min", {"tiny": 0}), "job_runtime_min"),
+    # calibration.method: sequential
+    "unknown_method": (_set("calibration.method", "bayes"), "method"),
+    "sequential_without_refine": (_chain(_set("calibration.method", "sequential"), _set("calibration.refine", False)),
+                                  "calibration.refine"),
+    "sequential_unknown_factor": (_chain(_set("calibration.method", "sequential"),
+                                         _set("calibration.sequential", {"factors": ["X9", "X42"]})),
+                                  "calibration.sequential.factors"),
+    "sequential_budget_below_start": (_chain(_set("calibration.method", "sequential"),
+                                             _set("calibration.sequential", {"max_runs": 10})),
+                                      "calibration.sequential.max_runs"),
+    "sequential_unknown_key": (_chain(_set("calibration.method", "sequential"),
+                                      _set("calibration.sequential", {"bach": 2})), "bach"),
 }
 
 
@@ -110,7 +122,8 @@ def test_shipped_configs_dry_run(tmp_path, cfgfile):
     res = subprocess.run([str(SNAKEMAKE), "-n", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
                           "--configfile", str(ROOT / cfgfile)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
-    assert "pb_run" in res.stdout
+    method = yaml.safe_load((ROOT / cfgfile).read_text()).get("calibration", {}).get("method", "pb_bbd")
+    assert ("seq_decide" if method == "sequential" else "pb_run") in res.stdout
 
 
 def test_extends_chain_and_screening_checkpoint(tmp_path):
@@ -167,3 +180,16 @@ def test_two_seed_lab_speed_overlay_dry_run(tmp_path):
     res, stats = dry_run_convergence(tmp_path, "config/research/convergence_near_real_2seeds.yaml")
     assert re.search(r"conv_run\s+8\b", stats), stats
     assert "/104/" not in res.stdout
+
+
+def test_sequential_method_is_one_key_and_replaces_the_paper_path(tmp_path):
+    """calibration.method: sequential on the default study: the search's first decision and the
+    refine stage are scheduled, no PB/BBD run; its factors are response_surface.factors."""
+    cfg = copy.deepcopy(BASE)
+    cfg["calibration"]["method"] = "sequential"
+    res = dry_run(tmp_path, cfg)
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out
+    assert "seq_decide" in out and "seq_factors" in out, out
+    for rule in ("pb_run", "bbd_run", "optimum", "verify_run", "study_summary"):
+        assert f"rule {rule}:" not in out, out

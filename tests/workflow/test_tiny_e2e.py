@@ -2,7 +2,7 @@
 X9 -> gamma_RRS, ...), through the whole DAG on real YADE, then the report, then a rerun that must
 do nothing. The names are the only difference: seeds, levels and physics are config/tiny.yaml's.
 
-Slow (real simulations: 24 repose runs of 40-150 s, the refine stage's runs of ~40 s and 2 bending runs
+Slow (real simulations: 24 repose runs of 40-150 s, the refine stage's runs (at most 12) of ~40 s and 2 bending runs
 of ~35 s, on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
 (resuming whatever is missing there) instead of a fresh temporary folder.
 """
@@ -34,10 +34,19 @@ def smk(workdir, *args, timeout=3600):
                           capture_output=True, text=True, timeout=timeout)
 
 
+# The refine stage at CI size: tiny.yaml's own (+-5 deg, up to 50 runs) ended calibrated after 41
+# runs (2026-12-16, docs/calibration.md "Measured at tiny"), ~25 min of the suite on shared cores.
+# Here it is held to 12 runs: every step runs (line, checkpoint decisions, rounds at their points'
+# levels with the common refine seeds, the verdict and calibration.json); which verdict a budget of
+# 12 runs reaches at a seed sd of ~6 deg is chance, so both are checked for what they must say.
+CI_REFINE = {"refine": True, "tolerance_deg": 5.0, "max_runs": 12, "first_seeds": 4, "max_seeds": 8,
+             "seed_base": 5000}
+
+
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     wd = Path(os.environ.get("DEMCAL_E2E_WORKDIR") or tmp_path_factory.mktemp("tiny"))
-    write_named_config(wd / "study_named.yaml")  # tiny.yaml's own refine stage (+-5 deg, 50 runs)
+    write_named_config(wd / "study_named.yaml", refine=CI_REFINE)
     res = smk(wd, "-j2", "--keep-going", "--rerun-incomplete")
     assert res.returncode == 0, res.stdout[-5000:] + res.stderr[-5000:]
     rep = smk(wd, "--report", str(wd / "results" / "report.html"), timeout=600)
@@ -156,16 +165,13 @@ def test_bending_summary_agrees_with_runs(workdir):
     assert "How far profile 'tiny' is from convergence" in md and "100x softer" in md
 
 
-def test_refine_stage_ends_calibrated(workdir):
-    """tiny.yaml's refine stage ends calibrated at its own tolerance: rounds as checkpoint
-    decisions, each round's runs at its point's levels with the refine seeds, the last round's 95 %
-    interval inside 37.36 +- 5 deg, and calibration.json agreeing with the runs."""
+def test_refine_stage_ends_with_a_verdict_that_agrees_with_its_runs(workdir):
+    """The refine stage at CI size: rounds as checkpoint decisions, each round's runs at its point's
+    levels with the refine seeds, and calibration.json's verdict agreeing with its last round: a
+    95 % interval inside 37.36 +- 5 deg when `calibrated`, otherwise the reason it stopped."""
     r = workdir / "results"
     cal = json.loads((r / "calibrated" / "calibration.json").read_text())
-    assert cal["status"] == "calibrated", cal["reason"]
     assert cal["tolerance_deg"] == 5.0 and cal["target_deg"] == 37.36
-    low, high = cal["verified"]["ci95_deg"]
-    assert 37.36 - 5.0 <= low <= cal["verified"]["mean_deg"] <= high <= 37.36 + 5.0
     rounds = pd.read_csv(r / "calibrated" / "rounds.csv")
     decisions = sorted((r / "refine" / "decisions").glob("*.json"), key=lambda p: int(p.stem))
     assert len(rounds) == cal["rounds"] == len(decisions) - 1 >= 1
@@ -183,9 +189,17 @@ def test_refine_stage_ends_calibrated(workdir):
             used.add((d["point"], seed))
         assert math.isclose(row["mean_deg"], sum(angles) / len(angles), rel_tol=1e-12)
     last = rounds.iloc[-1]
-    assert last["inside"] and math.isclose(last["mean_deg"], cal["verified"]["mean_deg"], rel_tol=1e-12)
-    assert cal["verified"]["n_seeds"] == last["seeds"]
-    assert cal["refine_runs"] == len(used) <= 50
+    final = json.loads(decisions[-1].read_text())
+    if cal["status"] == "calibrated":
+        assert final["action"] == "calibrated"
+        low, high = cal["verified"]["ci95_deg"]
+        assert 37.36 - 5.0 <= low <= cal["verified"]["mean_deg"] <= high <= 37.36 + 5.0
+        assert last["inside"] and math.isclose(last["mean_deg"], cal["verified"]["mean_deg"], rel_tol=1e-12)
+        assert cal["verified"]["n_seeds"] == last["seeds"]
+    else:
+        assert cal["status"] == "not_calibrated" and final["action"] == "not_calibrated" and cal["reason"]
+        assert math.isclose(last["mean_deg"], cal["last_round"]["mean_deg"], rel_tol=1e-12)
+    assert cal["refine_runs"] == len(used) <= CI_REFINE["max_runs"]
     assert cal["dem_runs"] == 8 + 14 + 2 + len(used)
     assert "Calibration status:" in (r / "summary.md").read_text()
 

@@ -54,6 +54,12 @@ _study_yaml = yaml.safe_dump(config, sort_keys=False)
 STUDY_CONFIG = write_if_changed(
     Path("results/config") / f"study_config-{text_hash(_study_yaml)}.yaml", _study_yaml)
 
+# calibration.method: `pb_bbd` (the paper's path: PB -> BBD -> optimum -> verification) or
+# `sequential` (workflow/rules/sequential.smk); both hand a setting to the refine stage.
+SEQUENTIAL = config["calibration"]["method"] == "sequential"
+# the factor table (low/high of the calibrated factors) the refine stage moves in
+CAL_FACTORS = "results/sequential/factors.csv" if SEQUENTIAL else "results/bbd/factors.csv"
+
 PB_NAMES = pb_factor_names(config)
 PB_DESIGN = pb_design(config)
 PB_RUNS = list(PB_DESIGN["run"])

@@ -31,7 +31,7 @@ def round_runs(d):
 def inputs_before(k):
     """What decision k reads: the line, the earlier decisions and the runs they asked for."""
     earlier = [decision(j) for j in range(k)]
-    return {"line": "results/refine/line.json", "factors": "results/bbd/factors.csv",
+    return {"line": "results/refine/line.json", "factors": CAL_FACTORS,
             "decisions": [f"results/refine/decisions/{j}.json" for j in range(k)],
             "runs": [f for d in earlier for f in round_runs(d)]}
 
@@ -48,23 +48,28 @@ def refine_final_inputs(wildcards):
     raise WorkflowError(f"refine: no decision after {MAX_ROUNDS} rounds")
 
 
-rule refine_line:
-    input:
-        models="results/bbd/bbd_models.json",
-        optimum="results/optimum/optimum.json",
-        factors="results/bbd/factors.csv",
-    output:
-        "results/refine/line.json",
-    log:
-        "logs/refine/line.log",
-    script:
-        "../scripts/refine_line.py"
+# the line: from the response surface's optimum (pb_bbd); sequential.smk's seq_summary writes it otherwise
+if not SEQUENTIAL:
+
+    rule refine_line:
+        input:
+            models="results/bbd/bbd_models.json",
+            optimum="results/optimum/optimum.json",
+            factors="results/bbd/factors.csv",
+        output:
+            "results/refine/line.json",
+        log:
+            "logs/refine/line.log",
+        script:
+            "../scripts/refine_line.py"
+
+    localrules: refine_line
 
 
 rule refine_levels:
     input:
         line="results/refine/line.json",
-        factors="results/bbd/factors.csv",
+        factors=CAL_FACTORS,
     output:
         "results/refine/points/{point}/levels.json",
     log:
@@ -92,9 +97,10 @@ checkpoint refine_decide:
 rule calibration:
     input:
         unpack(refine_final_inputs),
-        design_runs=lambda wc: [f"results/{st}/runs/{r}/result.json" for st, d in (("pb", PB_DESIGN),
-                                ("bbd", bbd_design_now())) for r in d["run"]],
-        verify_runs=expand("results/verify/runs/{seed}/result.json", seed=VERIFY_SEEDS),
+        # every run the calibration cost before the refine stage: the search's, or PB + BBD + verification
+        design_runs=(seq_all_runs if SEQUENTIAL else lambda wc: [f"results/{st}/runs/{r}/result.json" for st, d in
+                     (("pb", PB_DESIGN), ("bbd", bbd_design_now())) for r in d["run"]]),
+        verify_runs=[] if SEQUENTIAL else expand("results/verify/runs/{seed}/result.json", seed=VERIFY_SEEDS),
     output:
         calibration="results/calibrated/calibration.json",
         rounds="results/calibrated/rounds.csv",

@@ -128,3 +128,20 @@ use rule pb_run as refine_run with:
         "logs/refine/{point}/run_{seed}.log",
     benchmark:
         "results/benchmarks/refine/{point}/run_{seed}.tsv"
+
+
+# sequential search: one run of a round (sequential.smk), its seed fresh and in its path
+use rule pb_run as seq_run with:
+    input:
+        code=YADE_CODE["repose"],
+        levels="results/sequential/runs/{round}/{seed}/levels.json",
+    output:
+        result="results/sequential/runs/{round}/{seed}/result.json",
+        image="results/sequential/runs/{round}/{seed}/pile.png",
+    params:
+        row=None,
+        select=lambda wc, input: f"--levels {input.levels} --seed {wc.seed}",
+    log:
+        "logs/sequential/{round}/run_{seed}.log",
+    benchmark:
+        "results/benchmarks/sequential/{round}/run_{seed}.tsv"

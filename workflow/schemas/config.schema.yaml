@@ -475,8 +475,8 @@ properties:
 
   calibration:
     description: >-
-      the refine stage after verification (docs/calibration.md): correct the optimum along the
-      model's steepest direction until the 95 % interval of the simulated mean angle lies inside
+      the refine stage after verification (docs/calibration.md): correct the optimum (or the
+      sequential search's best setting) along the model's steepest direction until the 95 % interval of the simulated mean angle lies inside
       target +- tolerance_deg, or stop with the reason (results/calibrated/calibration.json)
     type: object
     additionalProperties: false
@@ -488,6 +488,36 @@ properties:
       first_seeds: {type: integer, minimum: 2, default: 8, description: seeds of a searching round}
       max_seeds: {type: integer, minimum: 2, default: 60, description: seeds of one setting at most}
       seed_base: {$ref: "#/$defs/seed", default: 5000, description: "the refine seeds are seed_base + 1, + 2, ..."}
+      method:
+        description: >-
+          how the setting handed to the refine stage is found: `pb_bbd`, the paper's Plackett-Burman
+          screen -> Box-Behnken model -> optimum -> verification; `sequential`, a Gaussian-process
+          emulator and a sequential design (calibration.sequential; docs/calibration.md, "Sequential
+          calibration"), rounds of `batch` runs until the emulator's best setting is likely on target
+        enum: [pb_bbd, sequential]
+        default: pb_bbd
+      sequential:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          factors:
+            type: [array, "null"]
+            items: {type: string}
+            minItems: 1
+            uniqueItems: true
+            default: null
+            description: factors the emulator searches, in their response_surface.ranges (null = response_surface.factors)
+          batch: {type: integer, minimum: 1, default: 2, description: "runs per round (the -j of the caller)"}
+          start_settings: {type: [integer, "null"], minimum: 2, default: null, description: "Sobol start settings (null = 2 d rounded up to a power of 2)"}
+          start_seeds: {type: integer, minimum: 2, default: 2, description: seeds per start setting (the seed noise is measured from them)}
+          threshold: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: hit probability at which the emulator's best setting is handed to the refine stage}
+          acquisition: {enum: [hit, ei], default: hit, description: "hit: probability of target +- tolerance; ei: expected improvement on the distance to target"}
+          max_runs: {type: integer, minimum: 2, default: 60, description: "runs the search may spend before it hands over its best setting anyway"}
+          min_spacing: {type: number, minimum: 0, default: 0.0, description: coded distance kept between one batch's picks}
+          seed: {$ref: "#/$defs/seed", default: 0, description: "seed of the Sobol designs (round k: seed + k)"}
+          seed_base: {$ref: "#/$defs/seed", default: 7000, description: "the search's run seeds are seed_base + 1, + 2, ... (one per run)"}
+          target_sd_deg: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "standard uncertainty of the measured angle for the posterior (null = tolerance_deg / 2: the tolerance read as a 95 % band)"}
 
   diagnosis:
     description: >-

@@ -267,28 +267,78 @@ def next_seeds(rounds: list[Round], n: int, seed_base: int) -> list[int]:
     return [seed_base + used + i + 1 for i in range(n)]
 
 
+@dataclass
+class Settings:
+    """The knobs of a sequential calibration (config `calibration.sequential`, docs/calibration.md)."""
+    batch: int = 2
+    seed: int = 0                     # the designs' and the emulator's seed: round k uses seed + k
+    max_runs: int = 60
+    threshold: float = 0.9
+    acquisition: str = "hit"
+    start_settings: int | None = None
+    start_seeds: int = 2
+    seed_base: int = 0                # run seeds are seed_base + 1, + 2, ... (one per run)
+    min_spacing: float = 0.0
+
+
+def decide(history, index: int, bounds, target: float, tolerance: float, settings: Settings) -> dict:
+    """Decision `index` of a sequential calibration from the finished runs of the rounds before it:
+    what one Snakemake checkpoint round writes. `action` is
+
+    * "simulate": run `settings` (actual units) with `seeds` (one fresh seed per run), then decide again;
+    * "handover": the stop rule fired (`reason` "threshold") or the next round would pass
+      `max_runs` (`reason` "max_runs"): the emulator's best setting goes to the refine stage, whose
+      verification decides `calibrated`; `assessment` and `line` say where and along which direction.
+
+    Round k's emulator and proposal use seed + k, so the decisions are a pure function of the
+    history and the settings: a resumed calibration takes the same decisions."""
+    s = settings
+    b = check_bounds(bounds)
+    out = {"round": int(index), "runs_so_far": len(history), "target": float(target), "tolerance": float(tolerance)}
+    em = assessment = None
+    if index > 0:
+        em = fit_emulator(history, b, s.seed + index)
+        assessment = assess(history, b, target, tolerance, s.threshold, s.seed + index, em)
+        out["assessment"] = asdict(assessment)
+        if assessment.stop:
+            return {**out, "action": "handover", "reason": "threshold", **_line(em, assessment)}
+    proposed = propose(history, b, target, tolerance, s.batch, s.seed + index, s.acquisition,
+                       s.start_settings, s.start_seeds, emulator=em, min_spacing=s.min_spacing)
+    if len(history) + len(proposed) > s.max_runs:
+        if assessment is None:
+            raise UserError(f"max_runs: {s.max_runs} is smaller than the start design's {len(proposed)} runs")
+        return {**out, "action": "handover", "reason": "max_runs", **_line(em, assessment)}
+    seeds = [s.seed_base + len(history) + i + 1 for i in range(len(proposed))]
+    return {**out, "action": "simulate", "settings": proposed, "seeds": seeds}
+
+
+def _line(em: Emulator, a: Assessment) -> dict:
+    return {"line": handover(em, a.best_coded), "best_setting": a.best_setting}
+
+
 def run_sequential(simulate, bounds, target: float, tolerance: float, batch: int, seed: int,
                    max_runs: int = 60, threshold: float = 0.9, acquisition: str = "hit",
                    start_settings: int | None = None, start_seeds: int = 2, seed_base: int = 0,
                    min_spacing: float = 0.0):
-    """Drive the rule with `simulate(setting_actual, seed) -> value` until the stop rule fires or
-    the next round would exceed max_runs. Returns (last Assessment, rounds)."""
-    rounds: list[Round] = []
+    """Drive `decide` with `simulate(setting_actual, seed) -> value` until it hands over (the stop
+    rule fired, or the next round would exceed max_runs). Returns (last Assessment as a dict, or
+    None when not even the start design fits max_runs; rounds)."""
+    check_problem(target, tolerance, batch)
     b = check_bounds(bounds)
-    em = None
+    s = Settings(batch, seed, max_runs, threshold, acquisition, start_settings, start_seeds, seed_base, min_spacing)
+    rounds: list[Round] = []
     while True:
         history = history_of(rounds)
-        # the emulator fitted after the last round (seeded with the next round's seed) serves both
-        # that round's stop rule and this proposal: the same as propose(history, ..., seed + k)
-        proposed = propose(history, b, target, tolerance, batch, seed + len(rounds), acquisition,
-                           start_settings, start_seeds, emulator=em, min_spacing=min_spacing)
-        if len(history) + len(proposed) > max_runs:
+        try:
+            d = decide(history, len(rounds), b, target, tolerance, s)
+        except UserError:
+            if rounds:
+                raise
+            return None, rounds      # not even the start design fits max_runs
+        if rounds:
+            rounds[-1].assessment = d["assessment"]
+        if d["action"] != "simulate":
             return (rounds[-1].assessment if rounds else None), rounds
-        seeds = next_seeds(rounds, len(proposed), seed_base)
-        runs = [{"setting": s, "seed": k, "value": float(simulate(np.asarray(s), k))} for s, k in zip(proposed, seeds)]
-        r = Round(len(rounds), target, tolerance, b.tolist(), seed + len(rounds), proposed, seeds, runs)
-        rounds.append(r)
-        em = fit_emulator(history_of(rounds), b, seed + len(rounds))
-        r.assessment = asdict(assess(history_of(rounds), b, target, tolerance, threshold, seed + len(rounds), em))
-        if r.assessment["stop"]:
-            return r.assessment, rounds
+        runs = [{"setting": x, "seed": k, "value": float(simulate(np.asarray(x), k))}
+                for x, k in zip(d["settings"], d["seeds"])]
+        rounds.append(Round(len(rounds), target, tolerance, b.tolist(), seed + len(rounds), d["settings"], d["seeds"], runs))

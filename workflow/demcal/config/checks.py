@@ -109,7 +109,9 @@ def check_stages(cfg: dict, source="config"):
         fail("screening.runs", f"a PB design of {runs} runs holds at most {runs - 1} factors, "
                                f"screening.factors has {len(pb_factors)}")
     rs = cfg.get("response_surface", {})
-    if not rs.get("from_screening", False):
+    if cfg.get("calibration", {}).get("method") == "sequential":
+        check_sequential(cfg, source)
+    elif not rs.get("from_screening", False):
         if not rs.get("factors"):
             fail("response_surface.factors", "list the 3-7 factors of the Box-Behnken design "
                                              "(or set response_surface.from_screening: true)")
@@ -133,6 +135,29 @@ def check_stages(cfg: dict, source="config"):
     if not (cfg.get("verification", {}).get("seeds", [1])):
         fail("verification.seeds", "give at least one seed")
     check_bending(cfg, source)
+
+
+def check_sequential(cfg: dict, source="config"):
+    """calibration.method: sequential: the factors it searches, and a budget the start design fits."""
+    def fail(field, msg):
+        raise UserError(f"{source}: {field}: {msg}")
+
+    cal = cfg.get("calibration", {})
+    seq = cal.get("sequential", {}) or {}
+    if not cal.get("refine", False):
+        fail("calibration.refine", "method 'sequential' hands its best setting to the refine stage, whose "
+                                   "verification decides `calibrated`: set refine: true")
+    names = seq.get("factors") or cfg.get("response_surface", {}).get("factors")
+    if not names:
+        fail("calibration.sequential.factors", "list the factors to search (or response_surface.factors)")
+    for fid in names:
+        if fid not in cfg.get("factors", {}):
+            fail("calibration.sequential.factors", f"{fid!r} is not a factor id (have {sorted(cfg.get('factors', {}))})")
+    from demcal.calibrate.sequential import default_start_settings  # scipy only when asked
+    start = (seq.get("start_settings") or default_start_settings(len(names))) * int(seq.get("start_seeds", 2))
+    if int(seq.get("max_runs", 60)) < start:
+        fail("calibration.sequential.max_runs", f"{seq.get('max_runs')} is below the start design's {start} runs "
+                                                "(start_settings x start_seeds): raise it or shrink the start")
 
 
 def check_bending(cfg: dict, source="config"):

@@ -33,6 +33,11 @@ def factor_table(cfg, names, stage: str) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def sequential_factors(cfg) -> list[str]:
+    """The factors calibration.method: sequential searches: its own list, else response_surface.factors."""
+    return list(cfg["calibration"]["sequential"].get("factors") or cfg["response_surface"]["factors"])
+
+
 def selected_factors(pb_significance_csv, cfg) -> list[str]:
     """Factors with p below screening.p_threshold, most significant first, at most 7 (BBD limit),
     returned in config order."""

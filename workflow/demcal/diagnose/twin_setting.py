@@ -39,8 +39,17 @@ MAIN = {
 OUTSIDE = {
     "wall_friction": Main("static_friction", 0.0, "static friction of every particle-wall pair up by S x 0.4 "
                           "(0.4 -> 0.8 at S = 1): the steel cylinder, floor and mould grip harder"),
+    # wall_friction at S = 0.8 moved no segment beyond the noise (2026-12-16): an effect the
+    # recordings cannot see cannot test the "unexplained" verdict. Adhesion to the steel (moist
+    # substrate sticking to cylinder, floor and mould) acts where no library mechanism does: only
+    # on particle-wall contacts, which every library mechanism leaves at their calibrated values.
+    "wall_adhesion": Main("surface_energy", 0.0, "surface energy of every particle-wall pair up by S x 1.0 J/m2 "
+                          "(0 -> 1.0 at S = 1, about twice the calibrated particle-particle 0.54): "
+                          "the moist substrate sticks to the steel"),
 }
-WALL_FRICTION_SPAN = 0.4
+# the change at S = 1 of each out-of-library effect's pair property (added to the calibrated value)
+OUTSIDE_SPAN = {"wall_friction": 0.4, "wall_adhesion": 1.0}
+WALL_FRICTION_SPAN = OUTSIDE_SPAN["wall_friction"]
 NONE = "none"
 NAMES = (*MAIN, *OUTSIDE, NONE)
 
@@ -84,9 +93,8 @@ def outside_pairs(name: str, strength: float, cfg: dict) -> dict | None:
     """contact.pairs changes of an out-of-library effect at this strength (None for the others)."""
     if name not in OUTSIDE or strength == 0:
         return None
-    pairs = cfg["contact"]["pairs"]
-    return {p: {"static_friction": float(pairs[p]["static_friction"]) + float(strength) * WALL_FRICTION_SPAN}
-            for p in wall_pairs(cfg)}
+    pairs, prop = cfg["contact"]["pairs"], OUTSIDE[name].parameter
+    return {p: {prop: float(pairs[p][prop]) + float(strength) * OUTSIDE_SPAN[name]} for p in wall_pairs(cfg)}
 
 
 def mechanism_entry(name: str, strength: float, cfg: dict) -> dict | None:

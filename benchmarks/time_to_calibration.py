@@ -1,0 +1,141 @@
+"""Time to calibration (issue 17): the same study, target and tolerance calibrated by each method,
+over several independent repeats (seed bases moved per repeat), each a whole Snakemake run in its
+own folder; prints per method the DEM runs and CPU seconds to the refine stage's verdict and the
+verified error. Printing, never asserting.
+
+    .venv/bin/python benchmarks/time_to_calibration.py [--config config/tiny.yaml] [--repeats 3]
+        [--methods pb_bbd bbd_replicates sequential] [--jobs 2] [--out DIR] [--table-only]
+
+Methods (calibration.method and what it changes in the config):
+  pb_bbd          the paper's path: PB screen -> Box-Behnken -> optimum -> verification -> refine
+  bbd_replicates  the same with response_surface.replicates: 2 (two seeds per design point)
+  sequential      calibration.method: sequential (GP emulator, rounds of --jobs runs) -> refine
+Multi-fidelity is not a workflow method yet (docs/calibration.md, "Not done"): not run here.
+
+Repeat r (0, 1, ...) adds 10000 r to every seed base (screening, response surface, verification,
+refine, search) and r to the search's Sobol seed, so the repeats share no run. A finished repeat
+(its calibration.json) is read, not rerun; an unfinished one resumes (`--rerun-incomplete`).
+CPU seconds are the Snakemake benchmark files' cpu_time of the repose runs the calibration used
+(every stage before the verdict; the bending verification after it is not counted).
+Writes DIR/table.csv and DIR/table.md.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = Path(sys.executable).parent / "snakemake"
+METHODS = ("pb_bbd", "bbd_replicates", "sequential")
+# the repose-run folders a calibration's cost is read from (results/benchmarks/<stage>/...)
+CAL_STAGES = ("pb", "bbd", "verify", "refine", "sequential")
+
+
+def repeat_config(base: Path, method: str, r: int) -> dict:
+    """The study config of one (method, repeat): the base study, the method, seed bases moved."""
+    cfg = {"extends": str(base.relative_to(ROOT)) if base.is_relative_to(ROOT) else str(base)}
+    shift = 10000 * r
+    cfg["screening"] = {"seed_base": 1000 + shift}
+    cfg["response_surface"] = {"seed_base": 2000 + shift}
+    cfg["verification"] = {"seeds": [3001 + shift + i for i in range(5)], "bending": {"enabled": False}}
+    cal = {"refine": True, "seed_base": 5000 + shift, "method": "sequential" if method == "sequential" else "pb_bbd"}
+    if method == "sequential":
+        cal.update(sequential={"seed_base": 7000 + shift, "seed": r})
+    if method == "bbd_replicates":
+        cfg["response_surface"]["replicates"] = 2
+    cfg["calibration"] = cal
+    return cfg
+
+
+def cpu_seconds(workdir: Path) -> float:
+    import pandas as pd
+    total = 0.0
+    for stage in CAL_STAGES:
+        for tsv in (workdir / "results" / "benchmarks" / stage).rglob("*.tsv"):
+            total += float(pd.read_csv(tsv, sep="\t")["cpu_time"].iloc[0])
+    return total
+
+
+def run_repeat(base: Path, method: str, r: int, out: Path, jobs: int, log) -> dict | None:
+    wd = out / f"{method}-{r}"
+    wd.mkdir(parents=True, exist_ok=True)
+    cal = wd / "results" / "calibrated" / "calibration.json"
+    if not cal.is_file():
+        cfgfile = wd / "study.yaml"
+        cfgfile.write_text(yaml.safe_dump(repeat_config(base, method, r), sort_keys=False))
+        cmd = [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(wd), "--configfile", str(cfgfile),
+               f"-j{jobs}", "--rerun-incomplete", "results/calibrated/calibration.json"]
+        log(" ".join(cmd))
+        res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+        (wd / "snakemake.log").write_text(res.stdout + res.stderr)
+        if res.returncode != 0:
+            log(f"{method}-{r}: snakemake failed (exit {res.returncode}); see {wd / 'snakemake.log'}")
+            return None
+    return row(method, r, wd)
+
+
+def row(method: str, r: int, wd: Path) -> dict | None:
+    path = wd / "results" / "calibrated" / "calibration.json"
+    if not path.is_file():
+        return None
+    c = json.loads(path.read_text())
+    last = c.get("verified") or c.get("last_round") or {}
+    return {"method": method, "repeat": r, "status": c["status"], "dem_runs": c.get("dem_runs"),
+            "refine_runs": c.get("refine_runs"), "cpu_s": round(cpu_seconds(wd)),
+            "mean_deg": last.get("mean_deg"), "ci95_deg": last.get("ci95_deg"),
+            "error_percent": last.get("relative_error_percent"),
+            "profile": c.get("profile")}
+
+
+def table(rows: list[dict], out: Path) -> str:
+    import pandas as pd
+    df = pd.DataFrame(rows)
+    df.to_csv(out / "table.csv", index=False)
+    lines = [df.to_markdown(index=False, floatfmt=".4g"), ""]
+    for m, g in df.groupby("method", sort=False):
+        ok = g[g["status"] == "calibrated"]
+        lines.append(f"- {m}: {len(ok)} of {len(g)} calibrated; DEM runs median {g['dem_runs'].median():.0f} "
+                     f"(range {g['dem_runs'].min()}-{g['dem_runs'].max()}), CPU s median {g['cpu_s'].median():.0f} "
+                     f"(range {g['cpu_s'].min()}-{g['cpu_s'].max()})")
+    text = "\n".join(lines) + "\n"
+    (out / "table.md").write_text(text)
+    return text
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", default=str(ROOT / "config" / "tiny.yaml"))
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "time_to_calibration"))
+    ap.add_argument("--table-only", action="store_true", help="the table of the finished repeats, no simulation")
+    a = ap.parse_args(argv)
+    out, base = Path(a.out), Path(a.config).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+
+    def log(msg):
+        sys.stderr.write(f"time_to_calibration: {msg}\n")
+        sys.stderr.flush()
+
+    rows = []
+    for m in a.methods:
+        for r in range(a.repeats):
+            got = row(m, r, out / f"{m}-{r}") if a.table_only else run_repeat(base, m, r, out, a.jobs, log)
+            if got:
+                rows.append(got)
+                log(f"{m}-{r}: {got['status']}, {got['dem_runs']} runs, {got['cpu_s']} CPU s")
+    if not rows:
+        print("no finished repeat")
+        return 0
+    print(table(rows, out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,113 @@
+"""The files of a sequential calibration in the workflow (workflow/rules/sequential.smk): where a
+round's runs live, the history they make, the rounds table and its figure.
+
+Decision k (results/sequential/decisions/k.json) is `sequential.decide` on the runs of the rounds
+before it; its runs are results/sequential/runs/k/SEED/ (one fresh seed per run, so the seed names
+the run). A run's setting is read back from its result.json (`factor_levels`: the levels the run
+received, rounded as every run's are), not from the proposal.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from demcal.calibrate.sequential import Settings
+from demcal.errors import UserError
+from demcal.files import load_result
+
+ROOT = "results/sequential"
+
+
+def settings_of(cfg_sequential: dict) -> Settings:
+    """calibration.sequential (schema defaults filled) as the rule's Settings."""
+    s = cfg_sequential
+    return Settings(batch=int(s["batch"]), seed=int(s["seed"]), max_runs=int(s["max_runs"]),
+                    threshold=float(s["threshold"]), acquisition=str(s["acquisition"]),
+                    start_settings=s.get("start_settings"), start_seeds=int(s["start_seeds"]),
+                    seed_base=int(s["seed_base"]), min_spacing=float(s["min_spacing"]))
+
+
+def run_folder(round_index: int, seed: int) -> str:
+    return f"{ROOT}/runs/{round_index}/{seed}"
+
+
+def round_run_files(decision: dict) -> list[str]:
+    """result.json of every run decision asked for (none when it handed over)."""
+    if decision["action"] != "simulate":
+        return []
+    return [f"{run_folder(decision['round'], s)}/result.json" for s in decision["seeds"]]
+
+
+def bounds_of(factors: pd.DataFrame) -> tuple[list[str], np.ndarray]:
+    return list(factors["factor"]), factors[["low", "high"]].to_numpy(dtype=float)
+
+
+def history_of(decisions: list[dict], names: list[str], measure: str, read=load_result) -> list[dict]:
+    """The finished runs of the decisions, in order: {setting, seed, value, round}."""
+    out = []
+    for d in decisions:
+        for path in round_run_files(d):
+            r = read(path)
+            levels = r.get("factor_levels") or {}
+            missing = [n for n in names if n not in levels]
+            if missing:
+                raise UserError(f"{path}: factor_levels lacks {missing}: not a run of this search's factors; "
+                                f"remove {Path(path).parent} and rerun")
+            value = r.get(measure)
+            if value is None or not np.isfinite(float(value)):
+                raise UserError(f"{path}: {measure} is {value!r}: this run gave no angle; see its log")
+            out.append({"setting": [float(levels[n]) for n in names], "seed": int(r.get("seed", -1)),
+                        "value": float(value), "round": int(d["round"])})
+    return out
+
+
+def rounds_table(history: list[dict], names: list[str], measure: str) -> pd.DataFrame:
+    rows = [{"round": h["round"], "seed": h["seed"], **dict(zip(names, h["setting"])), measure: h["value"]}
+            for h in history]
+    return pd.DataFrame(rows, columns=["round", "seed", *names, measure])
+
+
+def search_summary(final: dict, decisions: list[dict], history: list[dict], names: list[str], bounds) -> dict:
+    """What results/sequential/summary.json says: how the search ended and where it handed over."""
+    a = final.get("assessment") or {}
+    return {"method": "sequential", "factors": names, "bounds": np.asarray(bounds).tolist(),
+            "rounds": len(decisions) - 1, "runs": len(history), "reason": final.get("reason"),
+            "hit_probability": a.get("hit_probability"), "best_setting": dict(zip(names, final["best_setting"])),
+            "predicted_mean": a.get("predicted_mean"), "predicted_sd_of_mean": a.get("predicted_sd"),
+            "seed_noise_sd": a.get("noise_sd"), "seed_noise_df": a.get("noise_df"),
+            "hit_probability_by_round": [(d.get("assessment") or {}).get("hit_probability") for d in decisions]}
+
+
+def search_figure(table: pd.DataFrame, summary: dict, measure: str, target: float, tolerance: float, out_png) -> None:
+    """Every run of the search against its run number, the target band, and the hit probability
+    of the emulator's best setting after each round."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
+    ax.axhspan(target - tolerance, target + tolerance, color="tab:green", alpha=0.15, label="target +- tolerance")
+    ax.axhline(target, color="tab:green", lw=1)
+    for k, g in table.groupby("round"):
+        ax.plot(g.index + 1, g[measure], "o", label=f"round {k}" if k < 8 else None)
+    ax.set_xlabel("run")
+    ax.set_ylabel(measure)
+    ax.legend(fontsize=7)
+    p = [v for v in summary["hit_probability_by_round"] if v is not None]
+    bx.plot(range(1, len(p) + 1), p, "o-")
+    bx.axhline(0.9, color="grey", ls="--", lw=1)
+    bx.set_ylim(0, 1)
+    bx.set_xlabel("rounds finished")
+    bx.set_ylabel("hit probability of the best setting")
+    bx.set_title(f"handed over: {summary['reason']}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out_png, dpi=110)
+    plt.close(fig)
+
+
+def write_decision(decision: dict, path) -> None:
+    Path(path).write_text(json.dumps(decision, indent=2) + "\n")

@@ -1,0 +1,121 @@
+# Sequential calibration (calibration.method: sequential; docs/calibration.md, "Sequential
+# calibration"): in place of PB -> BBD -> optimum, rounds of `batch` runs chosen by a Gaussian-process
+# emulator, one checkpoint per round, until the emulator's best setting is likely on target (or the
+# search's budget is spent); that setting and the emulator's steepest direction there become the
+# refine stage's line, and the refine stage's verification decides `calibrated`.
+# A killed search resumes from its last finished round: each decision and each run is a file, and a
+# decision is a pure function of the runs before it (round k uses seed + k).
+import json
+
+from demcal.calibrate.sequential_files import round_run_files as seq_round_run_files
+from demcal.design.factors import factor_table, sequential_factors
+
+SEQ = config["calibration"]["sequential"]
+SEQ_NAMES = sequential_factors(config) if SEQUENTIAL else []
+SEQ_MAX_ROUNDS = 500
+
+
+def seq_decision(k):
+    """Decision k of the search (a checkpoint: Snakemake runs it first when it is missing)."""
+    return json.loads(Path(checkpoints.seq_decide.get(round=str(k)).output[0]).read_text())
+
+
+def seq_inputs_before(k):
+    earlier = [seq_decision(j) for j in range(k)]
+    return {"factors": "results/sequential/factors.csv",
+            "decisions": [f"results/sequential/decisions/{j}.json" for j in range(k)],
+            "runs": [f for d in earlier for f in seq_round_run_files(d)]}
+
+
+def seq_final_inputs(wildcards=None):
+    """The decision that hands over, and every run and decision before it."""
+    for k in range(SEQ_MAX_ROUNDS):
+        if seq_decision(k)["action"] != "simulate":
+            return {**seq_inputs_before(k), "final": f"results/sequential/decisions/{k}.json"}
+    raise WorkflowError(f"sequential: no hand-over after {SEQ_MAX_ROUNDS} rounds")
+
+
+def seq_all_runs(wildcards=None):
+    return seq_final_inputs()["runs"]
+
+
+rule seq_factors:
+    output:
+        "results/sequential/factors.csv",
+    params:
+        # the ranges searched: response_surface.ranges where given, else the factor's own range;
+        # the table's text is the rerun trigger (a new range restarts the search)
+        table=factor_table(config, SEQ_NAMES, "bbd").to_csv(index=False) if SEQUENTIAL else "",
+    log:
+        "logs/sequential/factors.log",
+    run:
+        Path(output[0]).write_text(params.table)
+
+
+checkpoint seq_decide:
+    input:
+        unpack(lambda wc: seq_inputs_before(int(wc.round))),
+    output:
+        "results/sequential/decisions/{round}.json",
+    params:
+        settings=SEQ,
+        target=config["optimisation"]["target_deg"],
+        tolerance=config["calibration"]["tolerance_deg"],
+        measure=MEASURE,
+    log:
+        "logs/sequential/decision_{round}.log",
+    script:
+        "../scripts/sequential_decide.py"
+
+
+rule seq_levels:
+    input:
+        decision="results/sequential/decisions/{round}.json",
+        factors="results/sequential/factors.csv",
+    output:
+        "results/sequential/runs/{round}/{seed}/levels.json",
+    log:
+        "logs/sequential/{round}/levels_{seed}.log",
+    script:
+        "../scripts/sequential_levels.py"
+
+
+# the refine stage's line comes from here only in sequential mode (refine.smk's refine_line otherwise)
+if SEQUENTIAL:
+
+    rule seq_summary:
+        input:
+            unpack(seq_final_inputs),
+        output:
+            line="results/refine/line.json",
+            summary="results/sequential/summary.json",
+            table=report("results/sequential/runs.csv", caption="../report/sequential_runs.rst", category="4. Sequential search"),
+            figure=report("results/sequential/search.png", caption="../report/sequential_search.rst", category="4. Sequential search"),
+        params:
+            measure=MEASURE,
+            target=config["optimisation"]["target_deg"],
+            tolerance=config["calibration"]["tolerance_deg"],
+        log:
+            "logs/sequential/summary.log",
+        script:
+            "../scripts/sequential_summary.py"
+
+    localrules: seq_summary
+
+
+rule seq_posterior:
+    input:
+        unpack(seq_final_inputs),
+    output:
+        csv="results/calibrated/posterior.csv",
+        json="results/calibrated/posterior.json",
+        figure=report("results/calibrated/posterior.png", caption="../report/posterior.rst", category="5. Verification"),
+    params:
+        settings=SEQ,
+        measure=MEASURE,
+        target=config["optimisation"]["target_deg"],
+        tolerance=config["calibration"]["tolerance_deg"],
+    log:
+        "logs/sequential/posterior.log",
+    script:
+        "../scripts/sequential_posterior.py"
