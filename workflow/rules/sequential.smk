@@ -95,6 +95,7 @@ if SEQUENTIAL:
             measure=MEASURE,
             target=config["optimisation"]["target_deg"],
             tolerance=config["calibration"]["tolerance_deg"],
+            threshold=SEQ["threshold"],
         log:
             "logs/sequential/summary.log",
         script:

@@ -70,11 +70,12 @@ def rounds_table(history: list[dict], names: list[str], measure: str) -> pd.Data
     return pd.DataFrame(rows, columns=["round", "seed", *names, measure])
 
 
-def search_summary(final: dict, decisions: list[dict], history: list[dict], names: list[str], bounds) -> dict:
+def search_summary(final: dict, decisions: list[dict], history: list[dict], names: list[str], bounds,
+                   threshold: float) -> dict:
     """What results/sequential/summary.json says: how the search ended and where it handed over."""
     a = final.get("assessment") or {}
     return {"method": "sequential", "factors": names, "bounds": np.asarray(bounds).tolist(),
-            "rounds": len(decisions) - 1, "runs": len(history), "reason": final.get("reason"),
+            "rounds": len(decisions) - 1, "runs": len(history), "reason": final.get("reason"), "threshold": threshold,
             "hit_probability": a.get("hit_probability"), "best_setting": dict(zip(names, final["best_setting"])),
             "predicted_mean": a.get("predicted_mean"), "predicted_sd_of_mean": a.get("predicted_sd"),
             "seed_noise_sd": a.get("noise_sd"), "seed_noise_df": a.get("noise_df"),
@@ -99,7 +100,8 @@ def search_figure(table: pd.DataFrame, summary: dict, measure: str, target: floa
     ax.legend(fontsize=7)
     p = [v for v in summary["hit_probability_by_round"] if v is not None]
     bx.plot(range(1, len(p) + 1), p, "o-")
-    bx.axhline(0.9, color="grey", ls="--", lw=1)
+    bx.axhline(summary["threshold"], color="grey", ls="--", lw=1, label="threshold")
+    bx.xaxis.get_major_locator().set_params(integer=True)
     bx.set_ylim(0, 1)
     bx.set_xlabel("rounds finished")
     bx.set_ylabel("hit probability of the best setting")
