@@ -15,8 +15,8 @@ Multi-fidelity is not a workflow method yet (docs/calibration.md, "Not done"): n
 Repeat r (0, 1, ...) adds 10000 r to every seed base (screening, response surface, verification,
 refine, search) and r to the search's Sobol seed, so the repeats share no run. A finished repeat
 (its calibration.json) is read, not rerun; an unfinished one resumes (`--rerun-incomplete`).
-CPU seconds are the Snakemake benchmark files' cpu_time of the repose runs the calibration used
-(every stage before the verdict; the bending verification after it is not counted).
+CPU seconds are the YADE processes' own (result.json simulation.cpu_time_s) of the repose runs the
+calibration used (every stage before the verdict; the bending verification after it is not counted).
 Writes DIR/table.csv and DIR/table.md.
 """
 from __future__ import annotations
@@ -34,31 +34,51 @@ SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 METHODS = ("pb_bbd", "bbd_replicates", "sequential")
 # the repose-run folders a calibration's cost is read from (results/benchmarks/<stage>/...)
 CAL_STAGES = ("pb", "bbd", "verify", "refine", "sequential")
+# a stage's runs are under results/<stage>/ (pb/runs, bbd/runs, verify/runs, refine/points/*/runs,
+# sequential/runs and sequential/cheap); a method's workdir holds only the stages it ran
 
 
-def repeat_config(base: Path, method: str, r: int) -> dict:
-    """The study config of one (method, repeat): the base study, the method, seed bases moved."""
+def repeat_config(base: Path, method: str, r: int, jobs: int) -> dict:
+    """The study config of one (method, repeat): the base study, the method, its seed bases and
+    seed lists moved by 10000 r (the base config's own values, so repeat 0 is the base study)."""
+    from demcal.config import load_config
+    b = load_config(base)
     cfg = {"extends": str(base.relative_to(ROOT)) if base.is_relative_to(ROOT) else str(base)}
     shift = 10000 * r
-    cfg["screening"] = {"seed_base": 1000 + shift}
-    cfg["response_surface"] = {"seed_base": 2000 + shift}
-    cfg["verification"] = {"seeds": [3001 + shift + i for i in range(5)], "bending": {"enabled": False}}
-    cal = {"refine": True, "seed_base": 5000 + shift, "method": "sequential" if method == "sequential" else "pb_bbd"}
-    if method == "sequential":
-        cal.update(sequential={"seed_base": 7000 + shift, "seed": r})
+    cfg["screening"] = {"seed_base": int(b["screening"]["seed_base"]) + shift}
+    cfg["response_surface"] = {"seed_base": int(b["response_surface"]["seed_base"]) + shift}
+    cfg["verification"] = {"seeds": [int(x) + shift for x in b["verification"]["seeds"]], "bending": {"enabled": False}}
+    seq = b["calibration"]["sequential"]
+    cal = {"refine": True, "seed_base": int(b["calibration"]["seed_base"]) + shift,
+           "method": "pb_bbd" if method in ("pb_bbd", "bbd_replicates") else "sequential"}
+    if cal["method"] == "sequential":
+        # batch = --jobs; the Sobol seed moves by 1000 r: round k uses seed + k, so r alone would
+        # make repeat 2's start repeat 0's round-2 candidate set
+        cal["sequential"] = {"seed_base": int(seq["seed_base"]) + shift, "seed": int(seq["seed"]) + 1000 * r,
+                             "batch": jobs}
     if method == "bbd_replicates":
         cfg["response_surface"]["replicates"] = 2
     cfg["calibration"] = cal
     return cfg
 
 
-def cpu_seconds(workdir: Path) -> float:
-    import pandas as pd
-    total = 0.0
+def run_seconds(workdir: Path) -> tuple[float, float, int]:
+    """(CPU s, wall s, runs without a CPU record) of the repose runs the calibration used. CPU is
+    each YADE process' own (result.json simulation.cpu_time_s, from os.wait4); Snakemake's
+    benchmark cpu_time samples every 30 s and misses up to that much per run. A run older than
+    that record counts its wall time as CPU."""
+    cpu = wall = 0.0
+    missing = 0
     for stage in CAL_STAGES:
-        for tsv in (workdir / "results" / "benchmarks" / stage).rglob("*.tsv"):
-            total += float(pd.read_csv(tsv, sep="\t")["cpu_time"].iloc[0])
-    return total
+        for res in (workdir / "results" / stage).rglob("result.json"):
+            r = json.loads(res.read_text())
+            if "simulation" not in r:
+                continue  # a stage summary, not a run
+            w = float(r.get("wall_time_s") or 0.0)
+            c = r["simulation"].get("cpu_time_s")
+            missing += c is None
+            cpu, wall = cpu + (w if c is None else float(c)), wall + w
+    return cpu, wall, missing
 
 
 def run_repeat(base: Path, method: str, r: int, out: Path, jobs: int, log) -> dict | None:
@@ -67,7 +87,7 @@ def run_repeat(base: Path, method: str, r: int, out: Path, jobs: int, log) -> di
     cal = wd / "results" / "calibrated" / "calibration.json"
     if not cal.is_file():
         cfgfile = wd / "study.yaml"
-        cfgfile.write_text(yaml.safe_dump(repeat_config(base, method, r), sort_keys=False))
+        cfgfile.write_text(yaml.safe_dump(repeat_config(base, method, r, jobs), sort_keys=False))
         cmd = [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(wd), "--configfile", str(cfgfile),
                f"-j{jobs}", "--rerun-incomplete", "results/calibrated/calibration.json"]
         log(" ".join(cmd))
@@ -86,7 +106,8 @@ def row(method: str, r: int, wd: Path) -> dict | None:
     c = json.loads(path.read_text())
     last = c.get("verified") or c.get("last_round") or {}
     return {"method": method, "repeat": r, "status": c["status"], "dem_runs": c.get("dem_runs"),
-            "refine_runs": c.get("refine_runs"), "cpu_s": round(cpu_seconds(wd)),
+            "refine_runs": c.get("refine_runs"), **dict(zip(("cpu_s", "wall_s", "runs_without_cpu"),
+                                                            map(lambda v: round(v), run_seconds(wd)))),
             "mean_deg": last.get("mean_deg"), "ci95_deg": last.get("ci95_deg"),
             "error_percent": last.get("relative_error_percent"),
             "profile": c.get("profile")}

@@ -68,7 +68,7 @@ screening:
   p_threshold: 0.1
 
 response_surface:
-  from_screening: false          # set true to let the screen pick the factors (p < p_threshold)
+  from_screening: false          # with method pb_bbd, true lets the screen pick the factors (p < p_threshold)
   factors: [X2, X3, X5]
   center_points: 3
   reduction: backward
@@ -79,8 +79,9 @@ optimisation:
 
 # the verification seeds spread by 2.0 deg (3 seeds, 2026-12-15): +-1 deg would need ~36 seeds at
 # ~150 s each, +-2 deg ~9
-# Calibrated by the sequential search (docs/calibration.md, "Sequential calibration"): a Gaussian-
-# process emulator over X2, X3, X5 chooses 2 runs a round from a 16-run Sobol start until its best
+# Calibrates by the sequential search (docs/calibration.md, "Sequential calibration"): a Gaussian-
+# process emulator over X2, X3, X5 chooses 2 runs a round from an 8-run Sobol start (4 settings x 2
+# seeds: the sand's seed spread, ~2 deg, is small against its factors' effects) until its best
 # setting is likely within 33 +- 2 deg, then the refine stage verifies it. `method: pb_bbd` runs the
 # paper's path instead (PB-8 -> BBD-15 -> optimum -> verification; calibrated 2026-12-15 in 48 runs).
 calibration:
@@ -91,8 +92,9 @@ calibration:
   first_seeds: 4
   max_seeds: 24
   sequential:
+    start_settings: 4
     batch: 2
-    max_runs: 40
+    max_runs: 30
 
 verification:
   seeds: [3001, 3002, 3003]

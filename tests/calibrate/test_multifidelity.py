@@ -68,3 +68,48 @@ def test_mismatched_factors_are_a_user_error():
     X_lo, y_lo, X_hi, y_hi = nested_runs(0, 16, 4, 1.0, rng)
     with pytest.raises(UserError, match="expensive runs"):
         CoKriging().fit(X_lo, y_lo, np.hstack([X_hi, X_hi[:, :1]]), y_hi)
+
+
+def _two_level_search(draw, target=40.0, tolerance=3.0, sd=2.0, max_runs=40):
+    """decide() with a cheap fidelity, driven in process as the workflow's checkpoints drive it."""
+    from demcal.calibrate.sequential import Fidelities, Settings, decide
+    rng = np.random.default_rng(500 + draw)
+    bounds = [[-1.0, 1.0], [-1.0, 1.0]]
+    s, f = Settings(batch=2, seed=draw, max_runs=max_runs, seed_base=100), Fidelities(cheap_settings=16)
+    hi, lo, decisions = [], [], []
+    for k in range(60):
+        d = decide(hi, k, bounds, target, tolerance, s, cheap_history=lo, fidelities=f)
+        decisions.append(d)
+        if d["action"] != "simulate":
+            return d, decisions, hi, lo
+        for x, fid, seed in zip(d["settings"], d["fidelity"], d["seeds"]):
+            model = expensive if fid == "expensive" else cheap
+            (hi if fid == "expensive" else lo).append(
+                {"setting": x, "seed": seed, "value": float(model(np.array(x))[0] + rng.normal(0.0, sd))})
+    raise AssertionError("no hand-over in 60 rounds")
+
+
+def test_two_level_search_starts_nested_then_runs_the_expensive_fidelity_only():
+    final, decisions, hi, lo = _two_level_search(0)
+    d0 = decisions[0]
+    n_hi = d0["fidelity"].count("expensive")
+    assert n_hi == 8 and d0["fidelity"].count("cheap") == 32  # 4 settings x 2 seeds; 16 x 2
+    first_cheap = [x for x, f in zip(d0["settings"], d0["fidelity"]) if f == "cheap"][::2][:4]
+    assert first_cheap == d0["settings"][:n_hi:2]  # the expensive start is the cheap start's first points
+    seeds = [sd for d in decisions[:-1] for sd in d["seeds"]]
+    assert len(seeds) == len(set(seeds)) == len(hi) + len(lo)  # one fresh seed per run, both levels
+    assert all(set(d["fidelity"]) == {"expensive"} for d in decisions[1:-1])
+    assert len(lo) == 32 and len(hi) <= 40
+    assert final["action"] == "handover" and len(final["line"]["direction"]) == 2
+    again, *_ = _two_level_search(0)
+    assert again == final  # deterministic given the seeds
+
+
+def test_two_level_search_hands_over_truly_on_target_settings():
+    """Over 6 draws (seed sd 2, +-3 deg), the hand-over point's true expensive mean lies within the
+    tolerance in at least 5 (the stop rule claims 90 %)."""
+    ok = 0
+    for draw in range(6):
+        final, *_ = _two_level_search(draw)
+        ok += abs(expensive(np.array(final["best_setting"]))[0] - 40.0) <= 3.0
+    assert ok >= 5, ok

@@ -1,6 +1,7 @@
 # The sequential calibration at CI size (tests/workflow/test_sequential_resume.py): config/tiny.yaml
 # with calibration.method: sequential on two factors, a start of 2 settings x 2 seeds, one round of
-# 2 more runs, then the hand-over (max_runs) and a refine stage of one 2-seed round. Every step of
+# 2 more runs, then the hand-over (by the stop rule, or else by max_runs: the next round would pass
+# 6) and a refine stage of one 2-seed round. Every step of
 # the path runs (start, emulator, acquisition, stop rule, hand-over, refine, posterior); the verified
 # sequential calibrations are docs/calibration.md's.
 extends: config/tiny.yaml

@@ -87,7 +87,17 @@ CASES = {
     "runtime_of_unknown_profile": (_set("job_runtime_min", {"tiny": 10, "huge": 60}), "job_runtime_min.huge"),
     "runtime_zero_minutes": (_set("job_runtime_min", {"tiny": 0}), "job_runtime_min"),
     # calibration.method: sequential
-    "unknown_method": (_set("calibration.method", "bayes"), "method"),
+    "unknown_method": (_set("calibration.method", "bayes"), "'bayes' is not one of"),
+    "sequential_from_screening": (_chain(_set("calibration.method", "sequential"),
+                                         _set("response_surface.from_screening", True)),
+                                  "response_surface.from_screening"),
+    "fidelities_with_pb_bbd": (_set("calibration.fidelities", {"cheap": "tiny"}), "calibration.fidelities"),
+    "fidelities_unknown_profile": (_chain(_set("calibration.method", "sequential"),
+                                          _set("calibration.fidelities", {"cheap": "tinier"})),
+                                   "calibration.fidelities.cheap"),
+    "fidelities_expensive_not_the_profile": (_chain(_set("calibration.method", "sequential"),
+                                                    _set("calibration.fidelities", {"cheap": "tiny", "expensive": "quick"})),
+                                             "calibration.fidelities.expensive"),
     "sequential_without_refine": (_chain(_set("calibration.method", "sequential"), _set("calibration.refine", False)),
                                   "calibration.refine"),
     "sequential_unknown_factor": (_chain(_set("calibration.method", "sequential"),
@@ -193,3 +203,14 @@ def test_sequential_method_is_one_key_and_replaces_the_paper_path(tmp_path):
     assert "seq_decide" in out and "seq_factors" in out, out
     for rule in ("pb_run", "bbd_run", "optimum", "verify_run", "study_summary"):
         assert f"rule {rule}:" not in out, out
+
+
+def test_sequential_searches_its_own_factor_list_without_a_response_surface_list(tmp_path):
+    """calibration.sequential.factors alone (no response_surface.factors) is a complete sequential study."""
+    cfg = copy.deepcopy(BASE)
+    cfg["calibration"]["method"] = "sequential"
+    cfg["calibration"]["sequential"] = {"factors": ["X9", "X10"]}
+    del cfg["response_surface"]["factors"]
+    res = dry_run(tmp_path, cfg)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "seq_decide" in res.stdout

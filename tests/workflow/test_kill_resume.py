@@ -13,10 +13,11 @@ import sys
 import time
 from pathlib import Path
 
-import psutil
 import pytest
 
 from demcal.paths import ROOT  # noqa: E402
+
+from .processes import kill_tree
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 CONFIG = ROOT / "config" / "tiny.yaml"
 RUNS = ["01", "02", "03", "04"]
@@ -56,15 +57,7 @@ def test_kill_during_fan_out_then_resume(tmp_path):
     t0 = time.time()
     while len(done(killed)) < 1 and time.time() - t0 < 900:
         time.sleep(1)
-    children = psutil.Process(proc.pid).children(recursive=True)
-    proc.kill()  # the scheduler first, so it starts nothing new, then every job it had started
-    for p in children:
-        try:
-            p.kill()
-        except psutil.NoSuchProcess:
-            pass
-    proc.kill()
-    proc.wait()
+    kill_tree(proc)
     before = done(killed)
     assert 1 <= len(before) < len(RUNS), before
     mtimes = {r: (killed / "results/pb/runs" / r / "result.json").stat().st_mtime for r in before}

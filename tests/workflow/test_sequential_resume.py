@@ -16,13 +16,14 @@ import time
 from pathlib import Path
 
 import pandas as pd
-import psutil
 import pytest
 import yaml
 
 from demcal.calibrate.sequential import decide
 from demcal.calibrate.sequential_files import bounds_of, history_of, round_run_files, settings_of
 from demcal.paths import ROOT
+
+from .processes import kill_tree
 
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 CONFIG = ROOT / "tests" / "workflow" / "sequential_tiny.yaml"
@@ -33,17 +34,6 @@ pytestmark = [pytest.mark.yade, pytest.mark.slow]
 def cmd(workdir, *args):
     return [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
             "--configfile", str(CONFIG), *args]
-
-
-def kill_tree(proc):
-    children = psutil.Process(proc.pid).children(recursive=True)
-    proc.kill()  # the scheduler first, so it starts nothing new, then every job it had started
-    for p in children:
-        try:
-            p.kill()
-        except psutil.NoSuchProcess:
-            pass
-    proc.wait()
 
 
 def test_killed_sequential_calibration_resumes_from_its_last_finished_round(tmp_path):

@@ -8,7 +8,7 @@ SCREEN_INPUT = "results/pb/pb_significance.csv" if config["response_surface"]["f
 # response-surface factor was screened (always so with from_screening).
 _RS = config["response_surface"]
 REACH_INPUT = ["results/pb/target_reach.json"] if config["screening"]["check_target"] and (
-    _RS["from_screening"] or set(_RS["factors"]) & set(PB_NAMES)) else []
+    _RS["from_screening"] or set(_RS.get("factors") or []) & set(PB_NAMES)) else []
 
 
 checkpoint bbd_setup:  # a checkpoint: the runs are judged against the design it wrote

@@ -12,7 +12,13 @@ from demcal.design.factors import factor_table, sequential_factors
 
 SEQ = config["calibration"]["sequential"]
 SEQ_NAMES = sequential_factors(config) if SEQUENTIAL else []
-SEQ_MAX_ROUNDS = 500
+SEQ_MAX_ROUNDS = int(SEQ["max_runs"]) // int(SEQ["batch"]) + 2  # the start, one round per batch, the hand-over
+# calibration.fidelities: the cheap profile's runs go to results/sequential/cheap/ (seq_cheap_run)
+SEQ_CHEAP = (config["calibration"].get("fidelities") or {}).get("cheap") if SEQUENTIAL else None
+
+
+wildcard_constraints:
+    level="runs|cheap",
 
 
 def seq_decision(k):
@@ -24,7 +30,8 @@ def seq_inputs_before(k):
     earlier = [seq_decision(j) for j in range(k)]
     return {"factors": "results/sequential/factors.csv",
             "decisions": [f"results/sequential/decisions/{j}.json" for j in range(k)],
-            "runs": [f for d in earlier for f in seq_round_run_files(d)]}
+            "runs": [f for d in earlier for f in seq_round_run_files(d)],
+            "cheap_runs": [f for d in earlier for f in seq_round_run_files(d, "cheap")]}
 
 
 def seq_final_inputs(wildcards=None):
@@ -36,7 +43,9 @@ def seq_final_inputs(wildcards=None):
 
 
 def seq_all_runs(wildcards=None):
-    return seq_final_inputs()["runs"]
+    """Every run of the search, at both fidelities (what calibration.json counts)."""
+    i = seq_final_inputs()
+    return i["runs"] + i["cheap_runs"]
 
 
 rule seq_factors:
@@ -58,7 +67,7 @@ checkpoint seq_decide:
     output:
         "results/sequential/decisions/{round}.json",
     params:
-        settings=SEQ,
+        calibration=config["calibration"],
         target=config["optimisation"]["target_deg"],
         tolerance=config["calibration"]["tolerance_deg"],
         measure=MEASURE,
@@ -73,9 +82,9 @@ rule seq_levels:
         decision="results/sequential/decisions/{round}.json",
         factors="results/sequential/factors.csv",
     output:
-        "results/sequential/runs/{round}/{seed}/levels.json",
+        "results/sequential/{level}/{round}/{seed}/levels.json",
     log:
-        "logs/sequential/{round}/levels_{seed}.log",
+        "logs/sequential/{level}/{round}/levels_{seed}.log",
     script:
         "../scripts/sequential_levels.py"
 
@@ -112,7 +121,7 @@ rule seq_posterior:
         json="results/calibrated/posterior.json",
         figure=report("results/calibrated/posterior.png", caption="../report/posterior.rst", category="5. Verification"),
     params:
-        settings=SEQ,
+        calibration=config["calibration"],
         measure=MEASURE,
         target=config["optimisation"]["target_deg"],
         tolerance=config["calibration"]["tolerance_deg"],

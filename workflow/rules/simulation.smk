@@ -145,3 +145,25 @@ use rule pb_run as seq_run with:
         "logs/sequential/{round}/run_{seed}.log",
     benchmark:
         "results/benchmarks/sequential/{round}/run_{seed}.tsv"
+
+
+# sequential search, cheap fidelity (calibration.fidelities.cheap): the same run at the cheap profile
+use rule pb_run as seq_cheap_run with:
+    input:
+        code=YADE_CODE["repose"],
+        levels="results/sequential/cheap/{round}/{seed}/levels.json",
+    output:
+        result="results/sequential/cheap/{round}/{seed}/result.json",
+        image="results/sequential/cheap/{round}/{seed}/pile.png",
+    params:
+        physics=physics_hash(config, SEQ_CHEAP) if SEQ_CHEAP else None,
+        profile=SEQ_CHEAP,
+        row=None,
+        select=lambda wc, input: f"--levels {input.levels} --seed {wc.seed}",
+    log:
+        "logs/sequential/cheap/{round}/run_{seed}.log",
+    benchmark:
+        "results/benchmarks/sequential/cheap/{round}/run_{seed}.tsv"
+    resources:
+        mem_mb=2000,
+        runtime=job_runtime_min(SEQ_CHEAP) if SEQ_CHEAP else 60,

@@ -496,6 +496,21 @@ properties:
           calibration"), rounds of `batch` runs until the emulator's best setting is likely on target
         enum: [pb_bbd, sequential]
         default: pb_bbd
+      fidelities:
+        description: >-
+          a two-level sequential search (method sequential; docs/calibration.md, "Multi-fidelity"):
+          a Sobol start at a cheap profile maps the landscape, the study's own profile (the
+          expensive fidelity) runs the nested start and every later round, a co-kriging emulator joins
+          the two; the refine stage verifies at the study profile. `cheap: null` (the default) = one
+          fidelity
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          cheap: {type: [string, "null"], default: null, description: "the cheap profile (a key of profiles); null = one fidelity"}
+          expensive: {type: [string, "null"], default: null, description: "the expensive profile: must be the study's `profile` (null = it)"}
+          cheap_settings: {type: [integer, "null"], minimum: 2, default: null, description: "Sobol settings of the cheap start (null = 4 x the expensive start's)"}
+          cheap_seeds: {type: integer, minimum: 2, default: 2, description: seeds per cheap setting}
       sequential:
         type: object
         additionalProperties: false

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pandas as pd
 from demcal.calibrate.sequential import decide
-from demcal.calibrate.sequential_files import bounds_of, history_of, settings_of, write_decision
+from demcal.calibrate.sequential_files import bounds_of, fidelities_of, history_of, settings_of, write_decision
 from demcal.rule_log import to_log
 
 smk = snakemake  # noqa: F821
@@ -14,7 +14,10 @@ p = smk.params
 names, bounds = bounds_of(pd.read_csv(smk.input.factors, keep_default_na=False))
 decisions = [json.loads(Path(f).read_text()) for f in smk.input.decisions]
 history = history_of(decisions, names, p.measure)
-out = decide(history, int(smk.wildcards.round), bounds, float(p.target), float(p.tolerance), settings_of(p.settings))
+fidelities = fidelities_of(p.calibration, len(names))
+cheap = history_of(decisions, names, p.measure, fidelity="cheap") if fidelities else None
+out = decide(history, int(smk.wildcards.round), bounds, float(p.target), float(p.tolerance),
+             settings_of(p.calibration["sequential"]), cheap_history=cheap, fidelities=fidelities)
 out["factors"] = names
 write_decision(out, smk.output[0])
 print(json.dumps(out, indent=2))

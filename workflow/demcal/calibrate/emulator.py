@@ -83,6 +83,17 @@ def group_replicates(X, y) -> Replicates:
                       ss / df if df else math.nan, df)
 
 
+def mean_gradient(model, x, step: float = 1e-4) -> np.ndarray:
+    """d(predicted mean)/dx of any model with `predict` (an Emulator, a CoKriging), by central differences."""
+    x = np.asarray(x, dtype=float)
+    g = np.empty_like(x)
+    for i in range(x.size):
+        e = np.zeros_like(x)
+        e[i] = step
+        g[i] = (model.predict(x + e)[0][0] - model.predict(x - e)[0][0]) / (2 * step)
+    return g
+
+
 class Emulator:
     """GP on the setting means with the seed noise from replicates (module docstring)."""
 
@@ -144,13 +155,7 @@ class Emulator:
 
     def gradient(self, x, step: float = 1e-4) -> np.ndarray:
         """d(mean)/dx at one coded setting, by central differences (the GP mean is smooth)."""
-        x = np.asarray(x, dtype=float)
-        g = np.empty_like(x)
-        for i in range(x.size):
-            e = np.zeros_like(x)
-            e[i] = step
-            g[i] = (self.predict(x + e)[0][0] - self.predict(x - e)[0][0]) / (2 * step)
-        return g
+        return mean_gradient(self, x, step)
 
     def with_believed(self, X_extra, y_extra) -> "Emulator":
         """The same emulator (same kernel, same noise) with extra pretend runs added: the kriging

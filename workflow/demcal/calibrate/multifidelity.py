@@ -10,12 +10,18 @@ slope of the expensive runs on the cheap GP's mean at their settings (with an in
 Prediction: mean rho mu_lo(x) + mu_delta(x), variance rho^2 s_lo(x)^2 + s_delta(x)^2 (the recursive
 approximation: the cheap GP's uncertainty at the expensive settings is not carried into delta's
 fit, which is exact when the cheap runs include those settings and are many).
+
+It has the `Emulator` interface the sequential search uses (predict, gradient, replicates and
+noise of the expensive level, with_believed), so `sequential.assess`/`propose` and
+`posterior.Response` take it in place of a single-fidelity emulator.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from demcal.calibrate.emulator import Emulator, check_runs
+import copy
+
+from demcal.calibrate.emulator import Emulator, check_runs, mean_gradient
 from demcal.errors import UserError
 
 
@@ -50,3 +56,25 @@ class CoKriging:
         m_d, s_d, _ = self.delta.predict(X)
         sd_mean = np.sqrt(self.rho ** 2 * s_lo ** 2 + s_d ** 2)
         return self.rho * m_lo + m_d, sd_mean, np.sqrt(sd_mean ** 2 + self.noise_variance)
+
+    @property
+    def noise_sd(self) -> float:
+        return float(np.sqrt(self.noise_variance))
+
+    @property
+    def replicates(self):
+        """The expensive runs' settings, means, counts and noise d.f. (what a stop rule counts)."""
+        return self.delta.replicates
+
+    def gradient(self, x, step: float = 1e-4) -> np.ndarray:
+        """d(expensive mean)/dx at one coded setting, by central differences."""
+        return mean_gradient(self, x, step)
+
+    def with_believed(self, X_extra, y_extra) -> "CoKriging":
+        """Pretend expensive runs (the kriging believer inside a batch): they go to delta, as the
+        departure of the pretended value from rho x the cheap mean there."""
+        X_extra = np.atleast_2d(X_extra)
+        clone = copy.copy(self)
+        clone.delta = self.delta.with_believed(X_extra, np.ravel(y_extra) - self.rho * self.low.predict(X_extra)[0])
+        return clone
+

@@ -281,7 +281,16 @@ class Settings:
     min_spacing: float = 0.0
 
 
-def decide(history, index: int, bounds, target: float, tolerance: float, settings: Settings) -> dict:
+@dataclass
+class Fidelities:
+    """A cheap fidelity beside the study's own (config `calibration.fidelities`): the cheap runs map
+    the landscape once, in the start; every later round runs the expensive fidelity only."""
+    cheap_settings: int               # Sobol settings of the cheap start (the expensive start is its first points)
+    cheap_seeds: int = 2
+
+
+def decide(history, index: int, bounds, target: float, tolerance: float, settings: Settings,
+           cheap_history=None, fidelities: Fidelities | None = None) -> dict:
     """Decision `index` of a sequential calibration from the finished runs of the rounds before it:
     what one Snakemake checkpoint round writes. `action` is
 
@@ -291,7 +300,14 @@ def decide(history, index: int, bounds, target: float, tolerance: float, setting
       verification decides `calibrated`; `assessment` and `line` say where and along which direction.
 
     Round k's emulator and proposal use seed + k, so the decisions are a pure function of the
-    history and the settings: a resumed calibration takes the same decisions."""
+    history and the settings: a resumed calibration takes the same decisions.
+
+    With `fidelities` (two-level search, docs/calibration.md "Multi-fidelity"): `history` holds the
+    expensive runs, `cheap_history` the cheap ones; round 0 lists both starts (`fidelity` per run),
+    the emulator is the co-kriging of both levels, and every later round proposes expensive runs.
+    `max_runs` counts the expensive runs."""
+    if fidelities is not None:
+        return _decide_two_levels(history, cheap_history or [], index, bounds, target, tolerance, settings, fidelities)
     s = settings
     b = check_bounds(bounds)
     out = {"round": int(index), "runs_so_far": len(history), "target": float(target), "tolerance": float(tolerance)}
@@ -312,6 +328,41 @@ def decide(history, index: int, bounds, target: float, tolerance: float, setting
     return {**out, "action": "simulate", "settings": proposed, "seeds": seeds}
 
 
+def _decide_two_levels(history, cheap_history, index, bounds, target, tolerance, s: Settings, f: Fidelities) -> dict:
+    from demcal.calibrate.multifidelity import CoKriging
+    b = check_bounds(bounds)
+    d = b.shape[0]
+    n_runs = len(history) + len(cheap_history)
+    out = {"round": int(index), "runs_so_far": len(history), "cheap_runs_so_far": len(cheap_history),
+           "target": float(target), "tolerance": float(tolerance)}
+    if index == 0:
+        n_hi = s.start_settings or default_start_settings(d)
+        if f.cheap_settings < n_hi:
+            raise UserError(f"cheap_settings: {f.cheap_settings} is below the expensive start's {n_hi} settings "
+                            "(the expensive start is the first points of the cheap one)")
+        if n_hi * s.start_seeds > s.max_runs:
+            raise UserError(f"max_runs: {s.max_runs} is smaller than the start design's {n_hi * s.start_seeds} runs")
+        pts = to_actual(start_design(d, f.cheap_settings, s.seed), b).tolist()
+        hi = [p for p in pts[:n_hi] for _ in range(s.start_seeds)]
+        lo = [p for p in pts for _ in range(f.cheap_seeds)]
+        return {**out, "action": "simulate", "settings": hi + lo,
+                "fidelity": ["expensive"] * len(hi) + ["cheap"] * len(lo),
+                "seeds": [s.seed_base + n_runs + i + 1 for i in range(len(hi) + len(lo))]}
+    X_lo, y_lo = history_arrays(cheap_history, b)
+    X_hi, y_hi = history_arrays(history, b)
+    em = CoKriging(seed=s.seed + index).fit(X_lo, y_lo, X_hi, y_hi)
+    assessment = assess(history, b, target, tolerance, s.threshold, s.seed + index, em)
+    out["assessment"] = {**asdict(assessment), "rho": em.rho}
+    if assessment.stop:
+        return {**out, "action": "handover", "reason": "threshold", **_line(em, assessment)}
+    proposed = propose(history, b, target, tolerance, s.batch, s.seed + index, s.acquisition,
+                       emulator=em, min_spacing=s.min_spacing)
+    if len(history) + len(proposed) > s.max_runs:
+        return {**out, "action": "handover", "reason": "max_runs", **_line(em, assessment)}
+    return {**out, "action": "simulate", "settings": proposed, "fidelity": ["expensive"] * len(proposed),
+            "seeds": [s.seed_base + n_runs + i + 1 for i in range(len(proposed))]}
+
+
 def _line(em: Emulator, a: Assessment) -> dict:
     return {"line": handover(em, a.best_coded), "best_setting": a.best_setting}
 
@@ -326,15 +377,12 @@ def run_sequential(simulate, bounds, target: float, tolerance: float, batch: int
     check_problem(target, tolerance, batch)
     b = check_bounds(bounds)
     s = Settings(batch, seed, max_runs, threshold, acquisition, start_settings, start_seeds, seed_base, min_spacing)
+    if (start_settings or default_start_settings(b.shape[0])) * start_seeds > max_runs:
+        return None, []              # not even the start design fits max_runs
     rounds: list[Round] = []
     while True:
         history = history_of(rounds)
-        try:
-            d = decide(history, len(rounds), b, target, tolerance, s)
-        except UserError:
-            if rounds:
-                raise
-            return None, rounds      # not even the start design fits max_runs
+        d = decide(history, len(rounds), b, target, tolerance, s)
         if rounds:
             rounds[-1].assessment = d["assessment"]
         if d["action"] != "simulate":

@@ -14,11 +14,21 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from demcal.calibrate.sequential import Settings
+from demcal.calibrate.sequential import Fidelities, Settings, default_start_settings
 from demcal.errors import UserError
 from demcal.files import load_result
 
 ROOT = "results/sequential"
+
+
+def fidelities_of(cfg_calibration: dict, n_factors: int) -> Fidelities | None:
+    """calibration.fidelities as the rule's Fidelities (None: one fidelity, the study profile).
+    cheap_settings null: 4 x the expensive start's settings."""
+    f = cfg_calibration.get("fidelities") or {}
+    if not f.get("cheap"):
+        return None
+    n_hi = cfg_calibration["sequential"].get("start_settings") or default_start_settings(n_factors)
+    return Fidelities(cheap_settings=int(f.get("cheap_settings") or 4 * n_hi), cheap_seeds=int(f.get("cheap_seeds", 2)))
 
 
 def settings_of(cfg_sequential: dict) -> Settings:
@@ -30,26 +40,32 @@ def settings_of(cfg_sequential: dict) -> Settings:
                     seed_base=int(s["seed_base"]), min_spacing=float(s["min_spacing"]))
 
 
-def run_folder(round_index: int, seed: int) -> str:
-    return f"{ROOT}/runs/{round_index}/{seed}"
+FOLDER = {"expensive": "runs", "cheap": "cheap"}   # the study's profile, calibration.fidelities.cheap
 
 
-def round_run_files(decision: dict) -> list[str]:
-    """result.json of every run decision asked for (none when it handed over)."""
+def run_folder(round_index: int, seed: int, fidelity: str = "expensive") -> str:
+    return f"{ROOT}/{FOLDER[fidelity]}/{round_index}/{seed}"
+
+
+def round_run_files(decision: dict, fidelity: str = "expensive") -> list[str]:
+    """result.json of every run of this fidelity the decision asked for (none when it handed over).
+    A single-fidelity decision has no `fidelity` list: all its runs are the study profile's."""
     if decision["action"] != "simulate":
         return []
-    return [f"{run_folder(decision['round'], s)}/result.json" for s in decision["seeds"]]
+    fids = decision.get("fidelity") or ["expensive"] * len(decision["seeds"])
+    return [f"{run_folder(decision['round'], s, f)}/result.json" for s, f in zip(decision["seeds"], fids) if f == fidelity]
 
 
 def bounds_of(factors: pd.DataFrame) -> tuple[list[str], np.ndarray]:
     return list(factors["factor"]), factors[["low", "high"]].to_numpy(dtype=float)
 
 
-def history_of(decisions: list[dict], names: list[str], measure: str, read=load_result) -> list[dict]:
-    """The finished runs of the decisions, in order: {setting, seed, value, round}."""
+def history_of(decisions: list[dict], names: list[str], measure: str, read=load_result,
+               fidelity: str = "expensive") -> list[dict]:
+    """The finished runs (of one fidelity) of the decisions, in order: {setting, seed, value, round}."""
     out = []
     for d in decisions:
-        for path in round_run_files(d):
+        for path in round_run_files(d, fidelity):
             r = read(path)
             levels = r.get("factor_levels") or {}
             missing = [n for n in names if n not in levels]
@@ -64,10 +80,22 @@ def history_of(decisions: list[dict], names: list[str], measure: str, read=load_
     return out
 
 
-def rounds_table(history: list[dict], names: list[str], measure: str) -> pd.DataFrame:
-    rows = [{"round": h["round"], "seed": h["seed"], **dict(zip(names, h["setting"])), measure: h["value"]}
-            for h in history]
-    return pd.DataFrame(rows, columns=["round", "seed", *names, measure])
+def load_search(factors_csv, final_json, decision_jsons, measure: str):
+    """What the end-of-search rules read: (factor names, bounds, final decision, every decision up
+    to and including it, the expensive runs, the cheap runs)."""
+    names, bounds = bounds_of(pd.read_csv(factors_csv, keep_default_na=False))
+    final = json.loads(Path(final_json).read_text())
+    decisions = [json.loads(Path(f).read_text()) for f in decision_jsons] + [final]
+    return (names, bounds, final, decisions, history_of(decisions, names, measure),
+            history_of(decisions, names, measure, fidelity="cheap"))
+
+
+def rounds_table(history: list[dict], names: list[str], measure: str, cheap: list[dict] | None = None) -> pd.DataFrame:
+    """One row per run: round, fidelity (expensive = the study profile), seed, levels, response."""
+    rows = [{"round": h["round"], "fidelity": fid, "seed": h["seed"], **dict(zip(names, h["setting"])), measure: h["value"]}
+            for fid, runs in (("expensive", history), ("cheap", cheap or [])) for h in runs]
+    return pd.DataFrame(rows, columns=["round", "fidelity", "seed", *names, measure]).sort_values(
+        ["round", "seed"], kind="stable").reset_index(drop=True)
 
 
 def search_summary(final: dict, decisions: list[dict], history: list[dict], names: list[str], bounds,
@@ -93,7 +121,10 @@ def search_figure(table: pd.DataFrame, summary: dict, measure: str, target: floa
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 3.8))
     ax.axhspan(target - tolerance, target + tolerance, color="tab:green", alpha=0.15, label="target +- tolerance")
     ax.axhline(target, color="tab:green", lw=1)
-    for k, g in table.groupby("round"):
+    low = table["fidelity"] == "cheap"
+    if low.any():
+        ax.plot(table.index[low] + 1, table.loc[low, measure], ".", color="grey", label="cheap fidelity")
+    for k, g in table[~low].groupby("round"):
         ax.plot(g.index + 1, g[measure], "o", label=f"round {k}" if k < 8 else None)
     ax.set_xlabel("run")
     ax.set_ylabel(measure)

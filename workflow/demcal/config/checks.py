@@ -109,6 +109,9 @@ def check_stages(cfg: dict, source="config"):
         fail("screening.runs", f"a PB design of {runs} runs holds at most {runs - 1} factors, "
                                f"screening.factors has {len(pb_factors)}")
     rs = cfg.get("response_surface", {})
+    if (cfg.get("calibration", {}).get("fidelities") or {}).get("cheap") and cfg["calibration"].get("method") != "sequential":
+        fail("calibration.fidelities", "a cheap fidelity is used by method 'sequential' only: set method: sequential "
+                                       "or remove fidelities")
     if cfg.get("calibration", {}).get("method") == "sequential":
         check_sequential(cfg, source)
     elif not rs.get("from_screening", False):
@@ -147,6 +150,10 @@ def check_sequential(cfg: dict, source="config"):
     if not cal.get("refine", False):
         fail("calibration.refine", "method 'sequential' hands its best setting to the refine stage, whose "
                                    "verification decides `calibrated`: set refine: true")
+    if cfg.get("response_surface", {}).get("from_screening", False):
+        fail("response_surface.from_screening", "method 'sequential' runs no Plackett-Burman screen to pick the "
+                                                "factors from: set it false and list calibration.sequential.factors "
+                                                "(or response_surface.factors)")
     names = seq.get("factors") or cfg.get("response_surface", {}).get("factors")
     if not names:
         fail("calibration.sequential.factors", "list the factors to search (or response_surface.factors)")
@@ -154,7 +161,22 @@ def check_sequential(cfg: dict, source="config"):
         if fid not in cfg.get("factors", {}):
             fail("calibration.sequential.factors", f"{fid!r} is not a factor id (have {sorted(cfg.get('factors', {}))})")
     from demcal.calibrate.sequential import default_start_settings  # scipy only when asked
-    start = (seq.get("start_settings") or default_start_settings(len(names))) * int(seq.get("start_seeds", 2))
+    n_start = seq.get("start_settings") or default_start_settings(len(names))
+    start = n_start * int(seq.get("start_seeds", 2))
+    fid = cal.get("fidelities") or {}
+    if fid.get("cheap"):
+        profiles = cfg.get("profiles", {})
+        if fid["cheap"] not in profiles:
+            fail("calibration.fidelities.cheap", f"{fid['cheap']!r} is not a profile (have {sorted(profiles)})")
+        if fid.get("expensive") not in (None, cfg.get("profile")):
+            fail("calibration.fidelities.expensive", f"{fid['expensive']!r}: the expensive fidelity is the study's "
+                                                     f"profile ({cfg.get('profile')!r}), at which the refine stage verifies; "
+                                                     "set profile to it or leave expensive out")
+        if fid["cheap"] == cfg.get("profile"):
+            fail("calibration.fidelities.cheap", f"{fid['cheap']!r} is the study's profile: name a cheaper one")
+        if fid.get("cheap_settings") is not None and fid["cheap_settings"] < n_start:
+            fail("calibration.fidelities.cheap_settings", f"{fid['cheap_settings']} is below the expensive start's "
+                                                          f"{n_start} settings (the expensive start is its first points)")
     if int(seq.get("max_runs", 60)) < start:
         fail("calibration.sequential.max_runs", f"{seq.get('max_runs')} is below the start design's {start} runs "
                                                 "(start_settings x start_seeds): raise it or shrink the start")

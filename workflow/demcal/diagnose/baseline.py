@@ -51,9 +51,15 @@ def _factor_range(cfg: dict, name: str) -> tuple[float, float]:
 
 
 def baseline_parameters(cfg: dict, levels: dict, kinds, names=None) -> list[Parameter]:
-    """The parameters to re-tune: `names` (factor ids and/or force_factor), else the response-
-    surface factors with a calibrated level, plus force_factor when a mat is compared."""
-    rs = [f for f in cfg.get("response_surface", {}).get("factors", []) if f in levels]
+    """The parameters to re-tune: `names` (factor ids and/or force_factor), else the calibrated
+    factors (the response surface's, or the sequential search's) with a calibrated level, plus
+    force_factor when a mat is compared."""
+    if cfg.get("calibration", {}).get("method") == "sequential":
+        from demcal.design.factors import sequential_factors
+        calibrated = sequential_factors(cfg)
+    else:
+        calibrated = cfg.get("response_surface", {}).get("factors") or []
+    rs = [f for f in calibrated if f in levels]
     default = rs + ([FORCE_FACTOR] if "bending" in kinds else [])
     out = []
     for name in (default if names is None else names):

@@ -11,6 +11,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from demcal.errors import UserError
@@ -59,10 +60,10 @@ def run_script(script: str, params: dict, outdir: Path, timeout=None) -> dict:
     params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
     cmd = [SYSTEM_PYTHON, str(YADE_SCRIPTS / script), str(params_path), str(outdir)]
     with open(outdir / "yade_stdout.txt", "w") as out:
-        proc = subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, env=yade_env(), timeout=timeout)
+        returncode, cpu = _run_measured(cmd, out, timeout)
     result = outdir / "result.json"
     log = outdir / "log.txt"
-    if proc.returncode != 0 or not result.exists():
+    if returncode != 0 or not result.exists():
         tail = ""
         for f in (log, outdir / "yade_stdout.txt"):
             if f.exists():
@@ -72,5 +73,26 @@ def run_script(script: str, params: dict, outdir: Path, timeout=None) -> dict:
                     break
         if result.exists():
             result.unlink()
-        raise SimulationError(f"{script} failed (exit {proc.returncode}); log {log}:\n{tail}", log)
-    return json.loads(result.read_text())
+        raise SimulationError(f"{script} failed (exit {returncode}); log {log}:\n{tail}", log)
+    out = json.loads(result.read_text())
+    out["cpu_time_s"] = cpu  # the YADE process' own user + system time (benchmarks compare CPU, not wall)
+    return out
+
+
+def _run_measured(cmd, out, timeout) -> tuple[int, float]:
+    """Run cmd; (exit code, its CPU seconds). os.wait4 gives this child's own resource use: the
+    process-wide RUSAGE_CHILDREN would mix runs that threads (diagnose --jobs 2) start together."""
+    proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, env=yade_env())
+    t0 = time.monotonic()
+    while True:
+        pid, status, ru = os.wait4(proc.pid, os.WNOHANG)
+        if pid:
+            break
+        if timeout is not None and time.monotonic() - t0 > timeout:
+            proc.kill()
+            os.wait4(proc.pid, 0)
+            proc.returncode = -9
+            raise subprocess.TimeoutExpired(cmd, timeout)
+        time.sleep(0.2)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    return proc.returncode, ru.ru_utime + ru.ru_stime
