@@ -81,6 +81,7 @@ def test_same_seed_same_result(factor_runs, tmp_path):
     again = run_repose(cfg, "tiny", seed, {**dict(others), fid: value}, tmp_path / "again")
     strip = lambda r: {k: v for k, v in r.items() if "wall_time" not in k and k != "simulation"}
     assert strip(again) == strip(first)
-    sim_a = {k: v for k, v in again["simulation"].items() if k != "wall_time_s"}
-    sim_b = {k: v for k, v in first["simulation"].items() if k != "wall_time_s"}
+    timing = ("wall_time_s", "cpu_time_s")  # how long it took, not what it computed
+    sim_a = {k: v for k, v in again["simulation"].items() if k not in timing}
+    sim_b = {k: v for k, v in first["simulation"].items() if k not in timing}
     assert sim_a == sim_b
