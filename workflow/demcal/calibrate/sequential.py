@@ -260,11 +260,11 @@ def history_of(rounds: list[Round]) -> list[dict]:
     return [run for r in rounds for run in r.runs]
 
 
-def next_seeds(rounds: list[Round], n: int, seed_base: int) -> list[int]:
-    """Fresh seeds for n runs: every run gets a seed of its own (seed_base + 1, + 2, ...), so the
-    seed noise is independent between runs, as the emulator assumes."""
-    used = sum(len(r.proposed) for r in rounds)
-    return [seed_base + used + i + 1 for i in range(n)]
+def fresh_seeds(seed_base: int, runs_so_far: int, n: int) -> list[int]:
+    """Seeds for the next n runs: every run gets one of its own (seed_base + 1, + 2, ... over all
+    runs of the search, both fidelities), so the seed noise is independent between runs, as the
+    emulator assumes."""
+    return [seed_base + runs_so_far + i + 1 for i in range(n)]
 
 
 @dataclass
@@ -324,8 +324,7 @@ def decide(history, index: int, bounds, target: float, tolerance: float, setting
         if assessment is None:
             raise UserError(f"max_runs: {s.max_runs} is smaller than the start design's {len(proposed)} runs")
         return {**out, "action": "handover", "reason": "max_runs", **_line(em, assessment)}
-    seeds = [s.seed_base + len(history) + i + 1 for i in range(len(proposed))]
-    return {**out, "action": "simulate", "settings": proposed, "seeds": seeds}
+    return {**out, "action": "simulate", "settings": proposed, "seeds": fresh_seeds(s.seed_base, len(history), len(proposed))}
 
 
 def _decide_two_levels(history, cheap_history, index, bounds, target, tolerance, s: Settings, f: Fidelities) -> dict:
@@ -347,7 +346,7 @@ def _decide_two_levels(history, cheap_history, index, bounds, target, tolerance,
         lo = [p for p in pts for _ in range(f.cheap_seeds)]
         return {**out, "action": "simulate", "settings": hi + lo,
                 "fidelity": ["expensive"] * len(hi) + ["cheap"] * len(lo),
-                "seeds": [s.seed_base + n_runs + i + 1 for i in range(len(hi) + len(lo))]}
+                "seeds": fresh_seeds(s.seed_base, n_runs, len(hi) + len(lo))}
     X_lo, y_lo = history_arrays(cheap_history, b)
     X_hi, y_hi = history_arrays(history, b)
     em = CoKriging(seed=s.seed + index).fit(X_lo, y_lo, X_hi, y_hi)
@@ -360,7 +359,7 @@ def _decide_two_levels(history, cheap_history, index, bounds, target, tolerance,
     if len(history) + len(proposed) > s.max_runs:
         return {**out, "action": "handover", "reason": "max_runs", **_line(em, assessment)}
     return {**out, "action": "simulate", "settings": proposed, "fidelity": ["expensive"] * len(proposed),
-            "seeds": [s.seed_base + n_runs + i + 1 for i in range(len(proposed))]}
+            "seeds": fresh_seeds(s.seed_base, n_runs, len(proposed))}
 
 
 def _line(em: Emulator, a: Assessment) -> dict:
