@@ -41,11 +41,31 @@ def _decay(c):
     return float((f[0] - f[-1]) / f[0])
 
 
+def _free_point(c) -> tuple[float, float]:
+    """(ram position where the unloading force first falls to SPRINGBACK_FORCE of its start, the
+    sampling step there). The position is interpolated linearly between the two samples around
+    the crossing; the step is the displacement between them, the resolution of the position (a
+    curve sampled every step cannot place the crossing better than within it)."""
+    _, d, f = _phase(c, "unload")
+    level = SPRINGBACK_FORCE * f[0]
+    free = np.flatnonzero(f <= level)
+    if not free.size:  # never free within the record: its last sample
+        return float(d[-1]), float(abs(d[-1] - d[-2])) if d.size >= 2 else 0.0
+    i = int(free[0])
+    if i == 0:
+        return float(d[0]), 0.0
+    f0, f1, d0, d1 = f[i - 1], f[i], d[i - 1], d[i]
+    x = d1 if f0 == f1 else d0 + (level - f0) * (d1 - d0) / (f1 - f0)
+    return float(x), float(abs(d1 - d0))
+
+
 def _springback(c):
     _, d_hold, _ = _phase(c, "hold")
-    _, d, f = _phase(c, "unload")
-    free = np.flatnonzero(f <= SPRINGBACK_FORCE * f[0])
-    return float(d_hold[-1] - d[free[0] if free.size else -1])
+    return float(d_hold[-1] - _free_point(c)[0])
+
+
+def _springback_step(c):
+    return _free_point(c)[1]
 
 
 def _common(xs):
@@ -57,8 +77,11 @@ def compression_segments(sim_curves, rec_curves) -> list[Segment]:
     curves = [*sim_curves, *rec_curves]
     m = len(sim_curves)
 
-    def seg(name, words, unit, fn, grid_of=None, **kw):
+    def seg(name, words, unit, fn, grid_of=None, step_of=None, **kw):
         vals = np.array([fn(c) for c in curves])
+        if step_of is not None:  # a quantised value: the largest sampling step of each side
+            steps = np.array([step_of(c) for c in curves])
+            kw.update(sim_step=float(steps[:m].max()), rec_step=float(steps[m:].max()))
         sc = rc = None
         if grid_of is not None:
             xs, ys = zip(*(grid_of(c) for c in curves))
@@ -89,5 +112,6 @@ def compression_segments(sim_curves, rec_curves) -> list[Segment]:
         out.append(seg("unloading slope", "fraction of the unloading force lost per metre of ram retraction", "1/m",
                        _unloading, unload, up="stiffer", down="softer"))
         out.append(seg("springback", "ram travel back until the mat carries no load", "m", _springback,
+                       step_of=_springback_step,
                        up="springing back more", down="springing back less"))
     return out

@@ -36,7 +36,7 @@ def _rows(seg: Segment) -> list[dict]:
     if not (np.isfinite(sim).all() and np.isfinite(rec).all()):
         return [{**base, "test_kind": RESIDUAL, "statistic": math.nan, "p_value": math.nan,
                  "direction": "", "note": "segment undefined for some curve (too few points in it)"}]
-    res = standardised_residual(sim, rec, rec_n=seg.rec_n)
+    res = standardised_residual(sim, rec, rec_n=seg.rec_n, sim_step=seg.sim_step, rec_step=seg.rec_step)
     direction = seg.up if res.difference > 0 else seg.down if res.difference < 0 else "equal"
     rows = [{**base, "test_kind": RESIDUAL, "statistic": res.statistic, "p_value": res.p_value, "df": res.df,
              "difference": res.difference, "se": res.se, "sim_mean": float(sim.mean()),

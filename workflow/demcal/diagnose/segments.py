@@ -23,6 +23,12 @@ class Segment:
     sim_curve: np.ndarray | None = None  # (m, p) along the segment, for the runs test
     rec_curve: np.ndarray | None = None  # (k, p)
     rec_n: int | None = None  # repeats behind a single recorded mean whose spread is unknown
+    # the resolution of one value on each side: the sampling step it is quantised by (0: a
+    # continuous value). Replicates that fall on the same step agree exactly, so their spread
+    # understates the noise; the statistics floor each side's variance at step^2 / 12
+    # (demcal.diagnose.noise, the variance of a uniform rounding error).
+    sim_step: float = 0.0
+    rec_step: float = 0.0
     up: str = "higher"  # direction words for recorded > simulated, and the opposite
     down: str = "lower"
 

@@ -115,10 +115,13 @@ def run_cache(out: Path, kind: str, label: str, cfg: dict, profile: str, levels:
 
 # ---- arithmetic: one segment, paired seeds ----------------------------------------------------
 
-def effect(off: np.ndarray, on: np.ndarray, d_param: float) -> dict:
+def effect(off: np.ndarray, on: np.ndarray, d_param: float, step: float = 0.0) -> dict:
     """Paired signature of one segment. off[i], on[i]: the same seed without and with the mechanism.
     noise = sd of the baseline over seeds (what a single run scatters by); z = mean difference /
-    noise; t = mean difference / its standard error (the paired test); per_unit = mean / d_param."""
+    noise; t = mean difference / its standard error (the paired test); per_unit = mean / d_param.
+    step: the values' sampling resolution (0 = continuous): noise is at least step / sqrt(12) and
+    the mean difference's se at least sqrt(2) times that (the seeds of a side share one sampling
+    grid, so their rounding does not average out; demcal.diagnose.noise)."""
     off, on = np.asarray(off, float), np.asarray(on, float)
     if off.shape != on.shape or off.size < 2:
         raise ValueError(f"paired seeds needed (>= 2 of each, same count); got {off.size} and {on.size}")
@@ -126,8 +129,9 @@ def effect(off: np.ndarray, on: np.ndarray, d_param: float) -> dict:
     mean = float(d.mean())
     if abs(mean) <= 1e-12 * np.abs(np.concatenate([off, on])).max(initial=0.0):
         mean = 0.0  # below the values' float resolution (the same run rounded differently), not an effect
-    se = float(d.std(ddof=1) / np.sqrt(d.size))
-    noise = float(off.std(ddof=1))
+    floor = step / np.sqrt(12.0)
+    se = float(max(d.std(ddof=1) / np.sqrt(d.size), np.sqrt(2.0) * floor))  # shared rounding: not / sqrt(n)
+    noise = float(max(off.std(ddof=1), floor))
     def ratio(a, b):
         if not (np.isfinite(a) and np.isfinite(b)):
             return float("nan")  # a seed without a value (e.g. a pile that stood as a column has no flank)
@@ -178,7 +182,7 @@ def signature_rows(mechanism: str, kind: str, off_folders, on_folders) -> list[d
     for seg in segments_of(kind, off_folders, on_folders):
         row = {"mechanism": mechanism, "test": seg.test, "segment": seg.name, "unit": seg.unit,
                "parameter": st.parameter, "parameter_change": st.on - st.off,
-               **effect(seg.sim, seg.rec, st.on - st.off)}
+               **effect(seg.sim, seg.rec, st.on - st.off, max(seg.sim_step, seg.rec_step))}
         row["direction"] = direction(row, seg.up, seg.down)
         rows.append(row)
     return rows
