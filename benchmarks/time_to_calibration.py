@@ -4,13 +4,19 @@ own folder; prints per method the DEM runs and CPU seconds to the refine stage's
 verified error. Printing, never asserting.
 
     .venv/bin/python benchmarks/time_to_calibration.py [--config config/tiny.yaml] [--repeats 3]
-        [--methods pb_bbd bbd_replicates sequential] [--jobs 2] [--out DIR] [--table-only]
+        [--methods pb_bbd bbd_replicates sequential sequential_expensive multifidelity] [--jobs 2]
+        [--expensive-lift-factor 30] [--out DIR] [--table-only]
 
 Methods (calibration.method and what it changes in the config):
-  pb_bbd          the paper's path: PB screen -> Box-Behnken -> optimum -> verification -> refine
-  bbd_replicates  the same with response_surface.replicates: 2 (two seeds per design point)
-  sequential      calibration.method: sequential (GP emulator, rounds of --jobs runs) -> refine
-Multi-fidelity is not a workflow method yet (docs/calibration.md, "Not done"): not run here.
+  pb_bbd                the paper's path: PB screen -> Box-Behnken -> optimum -> verification -> refine
+  bbd_replicates        the same with response_surface.replicates: 2 (two seeds per design point)
+  sequential            calibration.method: sequential (GP emulator, rounds of --jobs runs) -> refine
+  sequential_expensive  sequential at the expensive fidelity: the study's profile with its lift
+                        speed factor set to --expensive-lift-factor (profile '<profile>_lift<F>')
+  multifidelity         the same expensive profile, with calibration.fidelities.cheap = the study's
+                        own profile (co-kriging; the refine stage verifies at the expensive one)
+The last two are the pair whose CPU ratio the issue asks for (multi- vs single-fidelity at the
+expensive fidelity); the first three run at the study's profile.
 
 Repeat r (0, 1, ...) adds 10000 r to every seed base (screening, response surface, verification,
 refine, search) and r to the search's Sobol seed, so the repeats share no run. A finished repeat
@@ -31,26 +37,40 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
-METHODS = ("pb_bbd", "bbd_replicates", "sequential")
+METHODS = ("pb_bbd", "bbd_replicates", "sequential", "sequential_expensive", "multifidelity")
+SEQUENTIAL_METHODS = ("sequential", "sequential_expensive", "multifidelity")
 # the repose-run folders a calibration's cost is read from (results/benchmarks/<stage>/...)
 CAL_STAGES = ("pb", "bbd", "verify", "refine", "sequential")
 # a stage's runs are under results/<stage>/ (pb/runs, bbd/runs, verify/runs, refine/points/*/runs,
 # sequential/runs and sequential/cheap); a method's workdir holds only the stages it ran
 
 
-def repeat_config(base: Path, method: str, r: int, jobs: int) -> dict:
+def expensive_profile(b: dict, lift_factor: float) -> tuple[str, dict]:
+    """(name, settings) of the expensive fidelity: the study's profile at another lift speed factor
+    (the ladders' knob: docs/measurements/2026-12-13-convergence-tiny.md)."""
+    name = f"{b['profile']}_lift{lift_factor:g}"
+    return name, {**b["profiles"][b["profile"]], "lift_speed_factor": lift_factor}
+
+
+def repeat_config(base: Path, method: str, r: int, jobs: int, lift_factor: float = 30.0) -> dict:
     """The study config of one (method, repeat): the base study, the method, its seed bases and
     seed lists moved by 10000 r (the base config's own values, so repeat 0 is the base study)."""
     from demcal.config import load_config
     b = load_config(base)
     cfg = {"extends": str(base.relative_to(ROOT)) if base.is_relative_to(ROOT) else str(base)}
+    if method in ("sequential_expensive", "multifidelity"):
+        name, settings = expensive_profile(b, lift_factor)
+        cfg["profile"], cfg["profiles"] = name, {name: settings}
+        # its runs take longer than the study profile's: the job limit scales with the lift time
+        runtime = b.get("job_runtime_min", {}).get(b["profile"], 60)
+        cfg["job_runtime_min"] = {name: int(runtime * max(1.0, b["profiles"][b["profile"]]["lift_speed_factor"] / lift_factor))}
     shift = 10000 * r
     cfg["screening"] = {"seed_base": int(b["screening"]["seed_base"]) + shift}
     cfg["response_surface"] = {"seed_base": int(b["response_surface"]["seed_base"]) + shift}
     cfg["verification"] = {"seeds": [int(x) + shift for x in b["verification"]["seeds"]], "bending": {"enabled": False}}
     seq = b["calibration"]["sequential"]
     cal = {"refine": True, "seed_base": int(b["calibration"]["seed_base"]) + shift,
-           "method": "pb_bbd" if method in ("pb_bbd", "bbd_replicates") else "sequential"}
+           "method": "sequential" if method in SEQUENTIAL_METHODS else "pb_bbd"}
     if cal["method"] == "sequential":
         # batch = --jobs; the Sobol seed moves by 1000 r: round k uses seed + k, so r alone would
         # make repeat 2's start repeat 0's round-2 candidate set
@@ -58,6 +78,8 @@ def repeat_config(base: Path, method: str, r: int, jobs: int) -> dict:
                              "batch": jobs}
     if method == "bbd_replicates":
         cfg["response_surface"]["replicates"] = 2
+    if method == "multifidelity":
+        cal["fidelities"] = {"cheap": b["profile"]}
     cfg["calibration"] = cal
     return cfg
 
@@ -81,13 +103,13 @@ def run_seconds(workdir: Path) -> tuple[float, float, int]:
     return cpu, wall, missing
 
 
-def run_repeat(base: Path, method: str, r: int, out: Path, jobs: int, log) -> dict | None:
+def run_repeat(base: Path, method: str, r: int, out: Path, jobs: int, log, lift_factor: float = 30.0) -> dict | None:
     wd = out / f"{method}-{r}"
     wd.mkdir(parents=True, exist_ok=True)
     cal = wd / "results" / "calibrated" / "calibration.json"
     if not cal.is_file():
         cfgfile = wd / "study.yaml"
-        cfgfile.write_text(yaml.safe_dump(repeat_config(base, method, r, jobs), sort_keys=False))
+        cfgfile.write_text(yaml.safe_dump(repeat_config(base, method, r, jobs, lift_factor), sort_keys=False))
         cmd = [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(wd), "--configfile", str(cfgfile),
                f"-j{jobs}", "--rerun-incomplete", "results/calibrated/calibration.json"]
         log(" ".join(cmd))
@@ -106,7 +128,9 @@ def row(method: str, r: int, wd: Path) -> dict | None:
     c = json.loads(path.read_text())
     last = c.get("verified") or c.get("last_round") or {}
     return {"method": method, "repeat": r, "status": c["status"], "dem_runs": c.get("dem_runs"),
-            "refine_runs": c.get("refine_runs"), **dict(zip(("cpu_s", "wall_s", "runs_without_cpu"),
+            "refine_runs": c.get("refine_runs"),
+            # of dem_runs, those at the cheap fidelity (multifidelity only)
+            "cheap_runs": sum(1 for _ in (wd / "results" / "sequential" / "cheap").rglob("result.json")), **dict(zip(("cpu_s", "wall_s", "runs_without_cpu"),
                                                             map(lambda v: round(v), run_seconds(wd)))),
             "mean_deg": last.get("mean_deg"), "ci95_deg": last.get("ci95_deg"),
             "error_percent": last.get("relative_error_percent"),
@@ -134,6 +158,8 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--expensive-lift-factor", type=float, default=30.0,
+                    help="lift speed factor of the expensive fidelity (sequential_expensive, multifidelity)")
     ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "time_to_calibration"))
     ap.add_argument("--table-only", action="store_true", help="the table of the finished repeats, no simulation")
     a = ap.parse_args(argv)
@@ -147,7 +173,7 @@ def main(argv=None) -> int:
     rows = []
     for m in a.methods:
         for r in range(a.repeats):
-            got = row(m, r, out / f"{m}-{r}") if a.table_only else run_repeat(base, m, r, out, a.jobs, log)
+            got = row(m, r, out / f"{m}-{r}") if a.table_only else run_repeat(base, m, r, out, a.jobs, log, a.expensive_lift_factor)
             if got:
                 rows.append(got)
                 log(f"{m}-{r}: {got['status']}, {got['dem_runs']} runs, {got['cpu_s']} CPU s")

@@ -108,6 +108,16 @@ CASES = {
                                       "calibration.sequential.max_runs"),
     "sequential_unknown_key": (_chain(_set("calibration.method", "sequential"),
                                       _set("calibration.sequential", {"bach": 2})), "bach"),
+    # calibration.posterior.bending: the second response
+    "posterior_bending_with_pb_bbd": (_set("calibration.posterior", {"bending": {"enabled": True, "measured_sd_Pa": 2500}}),
+                                      "calibration.posterior.bending.enabled"),
+    "posterior_bending_without_sd": (_chain(_set("calibration.method", "sequential"),
+                                            _set("calibration.posterior", {"bending": {"enabled": True}})),
+                                     "calibration.posterior.bending.measured_sd_Pa"),
+    "posterior_bending_one_seed": (_chain(_set("calibration.method", "sequential"),
+                                          _set("calibration.posterior", {"bending": {"enabled": True, "seeds": 1,
+                                                                                     "measured_sd_Pa": 2500}})),
+                                   "seeds"),
 }
 
 
@@ -203,6 +213,21 @@ def test_sequential_method_is_one_key_and_replaces_the_paper_path(tmp_path):
     assert "seq_decide" in out and "seq_factors" in out, out
     for rule in ("pb_run", "bbd_run", "optimum", "verify_run", "study_summary"):
         assert f"rule {rule}:" not in out, out
+
+
+def test_bending_as_a_second_response_schedules_its_runs_and_the_joint_posterior(tmp_path):
+    """calibration.posterior.bending on a sequential study: 4 settings x 2 seeds of the mat test
+    are planned after the angle's posterior, which moves to results/sequential/posterior_angle/."""
+    cfg = copy.deepcopy(BASE)
+    cfg["calibration"]["method"] = "sequential"
+    cfg["calibration"]["posterior"] = {"bending": {"enabled": True, "settings": 4, "measured_sd_Pa": 2550.0}}
+    res = dry_run(tmp_path, cfg)
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out
+    stats = out.split("Job stats:")[1].split("\n\n")[0]
+    for rule, n in (("seq_posterior", 1), ("seq_bending_design", 1), ("seq_bending_run", 8), ("seq_posterior_joint", 1)):
+        assert re.search(rf"{rule}\s+{n}\b", stats), stats
+    assert "results/sequential/posterior_angle/posterior.csv" in out
 
 
 def test_sequential_searches_its_own_factor_list_without_a_response_surface_list(tmp_path):

@@ -57,6 +57,10 @@ STUDY_CONFIG = write_if_changed(
 # calibration.method: `pb_bbd` (the paper's path: PB -> BBD -> optimum -> verification) or
 # `sequential` (workflow/rules/sequential.smk); both hand a setting to the refine stage.
 SEQUENTIAL = config["calibration"]["method"] == "sequential"
+# the calibration settings a decision depends on (rule params, so rerun triggers): all but the
+# posterior's, which only the posterior rules read; adding a second response to a finished search
+# must not rerun its decisions and runs
+CALIBRATION_DECISIONS = {k: v for k, v in config["calibration"].items() if k != "posterior"}
 # the factor table (low/high of the calibrated factors) the refine stage moves in
 CAL_FACTORS = "results/sequential/factors.csv" if SEQUENTIAL else "results/bbd/factors.csv"
 

@@ -7,7 +7,7 @@ import json
 
 from demcal.calibrate.line import round_run_files
 
-REFINE = config["calibration"]
+REFINE = CALIBRATION_DECISIONS
 REFINE_ON = bool(REFINE["refine"])
 REFINE_SEEDS = [int(REFINE["seed_base"]) + i for i in range(1, int(REFINE["max_seeds"]) + 1)]
 REFINE_TARGETS = ["results/calibrated/calibration.json", "results/calibrated/rounds.png"] if REFINE_ON else []

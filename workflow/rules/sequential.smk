@@ -15,10 +15,17 @@ SEQ_NAMES = sequential_factors(config) if SEQUENTIAL else []
 SEQ_MAX_ROUNDS = int(SEQ["max_runs"]) // int(SEQ["batch"]) + 2  # the start, one round per batch, the hand-over
 # calibration.fidelities: the cheap profile's runs go to results/sequential/cheap/ (seq_cheap_run)
 SEQ_CHEAP = (config["calibration"].get("fidelities") or {}).get("cheap") if SEQUENTIAL else None
+# calibration.posterior.bending: the mat's strength as a second response of the posterior; then the
+# angle's own posterior goes to results/sequential/posterior_angle/ and the joint one to calibrated/
+SEQ_BENDING = config["calibration"]["posterior"]["bending"] if SEQUENTIAL else {}
+SEQ_BENDING_ON = bool(SEQ_BENDING.get("enabled"))
+SEQ_BENDING_POINTS = list(range(int(SEQ_BENDING["settings"]))) if SEQ_BENDING_ON else []
+SEQ_POSTERIOR_ANGLE = "results/sequential/posterior_angle" if SEQ_BENDING_ON else "results/calibrated"
 
 
 wildcard_constraints:
     level="runs|cheap",
+    bpoint=r"\d+",  # a setting of the posterior's bending runs
 
 
 def seq_decision(k):
@@ -67,7 +74,7 @@ checkpoint seq_decide:
     output:
         "results/sequential/decisions/{round}.json",
     params:
-        calibration=config["calibration"],
+        calibration=CALIBRATION_DECISIONS,
         target=config["optimisation"]["target_deg"],
         tolerance=config["calibration"]["tolerance_deg"],
         measure=MEASURE,
@@ -117,9 +124,9 @@ rule seq_posterior:
     input:
         unpack(seq_final_inputs),
     output:
-        csv="results/calibrated/posterior.csv",
-        json="results/calibrated/posterior.json",
-        figure=report("results/calibrated/posterior.png", caption="../report/posterior.rst", category="5. Verification"),
+        csv=f"{SEQ_POSTERIOR_ANGLE}/posterior.csv",
+        json=f"{SEQ_POSTERIOR_ANGLE}/posterior.json",
+        figure=report(f"{SEQ_POSTERIOR_ANGLE}/posterior.png", caption="../report/posterior.rst", category="5. Verification"),
     params:
         calibration=config["calibration"],
         measure=MEASURE,
@@ -129,3 +136,45 @@ rule seq_posterior:
         "logs/sequential/posterior.log",
     script:
         "../scripts/sequential_posterior.py"
+
+
+# ---- the bending strength as a second response (calibration.posterior.bending) -----------------
+if SEQ_BENDING_ON:
+
+    rule seq_bending_design:
+        input:
+            sample=f"{SEQ_POSTERIOR_ANGLE}/posterior.csv",
+            factors="results/sequential/factors.csv",
+        output:
+            levels=expand("results/posterior_bending/{point}/levels.json", point=SEQ_BENDING_POINTS),
+        params:
+            settings=SEQ_BENDING,
+        log:
+            "logs/posterior_bending/design.log",
+        script:
+            "../scripts/sequential_bending_design.py"
+
+    def seq_bending_runs(wildcards=None):
+        from demcal.calibrate.posterior_inputs import bending_seeds
+        seeds = bending_seeds(SEQ_BENDING, len(SEQ_BENDING_POINTS))
+        return [f"results/posterior_bending/{i}/runs/{s}/result.json" for i in SEQ_BENDING_POINTS for s in seeds[i]]
+
+    rule seq_posterior_joint:
+        input:
+            unpack(seq_final_inputs),
+            bending_levels=expand("results/posterior_bending/{point}/levels.json", point=SEQ_BENDING_POINTS),
+            bending_runs=seq_bending_runs,
+        output:
+            csv="results/calibrated/posterior.csv",
+            json="results/calibrated/posterior.json",
+            figure=report("results/calibrated/posterior.png", caption="../report/posterior_joint.rst", category="5. Verification"),
+        params:
+            calibration=config["calibration"],
+            measure=MEASURE,
+            target=config["optimisation"]["target_deg"],
+            tolerance=config["calibration"]["tolerance_deg"],
+            measured_strength=config.get("bending_test", {}).get("measured_strength_Pa"),
+        log:
+            "logs/sequential/posterior_joint.log",
+        script:
+            "../scripts/sequential_posterior_joint.py"

@@ -90,6 +90,27 @@ use rule pb_run as bending_run with:
         "results/benchmarks/bending/run_{seed}.tsv"
 
 
+# the posterior's second response: the mat test at settings spread over the angle's posterior
+# (sequential.smk, calibration.posterior.bending), one run per seed listed in the levels file
+use rule pb_run as seq_bending_run with:
+    input:
+        code=YADE_CODE["bending"],
+        levels="results/posterior_bending/{bpoint}/levels.json",
+    output:
+        result="results/posterior_bending/{bpoint}/runs/{seed}/result.json",
+        curve="results/posterior_bending/{bpoint}/runs/{seed}/bending.csv",
+        image="results/posterior_bending/{bpoint}/runs/{seed}/mat.png",
+    params:
+        test="bending",
+        physics=bending_physics_hash(config, PROFILE) if SEQ_BENDING_ON else None,
+        row=None,
+        select=lambda wc, input: f"--levels {input.levels} --seed {wc.seed}",
+    log:
+        "logs/posterior_bending/{bpoint}/run_{seed}.log",
+    benchmark:
+        "results/benchmarks/posterior_bending/{bpoint}/run_{seed}.tsv"
+
+
 # convergence study: a variant of a base profile (one knob refined), the same seeds for every variant
 use rule pb_run as conv_run with:
     input:

@@ -496,6 +496,26 @@ properties:
           calibration"), rounds of `batch` runs until the emulator's best setting is likely on target
         enum: [pb_bbd, sequential]
         default: pb_bbd
+      posterior:
+        description: >-
+          the posterior of the sequential search (results/calibrated/posterior.*); with `bending`
+          enabled the mat's bending strength is a second response: bending runs at settings spread
+          over the angle's posterior, a GP of the strength, and both likelihoods on the same box
+          (docs/calibration.md, "A second response")
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          bending:
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              enabled: {type: boolean, default: false, description: "the bending strength (bending_test.measured_strength_Pa) as a second response"}
+              settings: {type: integer, minimum: 3, default: 6, description: "settings drawn from the angle's posterior (maximin over its resample)"}
+              seeds: {type: integer, minimum: 2, default: 2, description: "seeds per setting: the strength's seed noise is measured from them"}
+              seed_base: {$ref: "#/$defs/seed", default: 9500, description: "the runs' seeds are seed_base + 1, + 2, ... (one per run)"}
+              measured_sd_Pa: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "standard uncertainty of the measured strength, Pa; required when enabled (the paper prints no spread)"}
       fidelities:
         description: >-
           a two-level sequential search (method sequential; docs/calibration.md, "Multi-fidelity"):

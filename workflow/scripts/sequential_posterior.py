@@ -1,11 +1,12 @@
 # The settings consistent with the measured angle, from the search's emulator: 90 % credible
-# intervals, the non-identified directions, a pair plot (demcal.calibrate.posterior).
+# intervals, the non-identified directions, a pair plot (demcal.calibrate.posterior). With
+# calibration.posterior.bending enabled this is the angle's alone (results/sequential/posterior_angle/),
+# the joint one is sequential_posterior_joint.py's.
 import json
 from pathlib import Path
 
-from demcal.calibrate.multifidelity import CoKriging
-from demcal.calibrate.posterior import Response, sample_posterior, write_posterior
-from demcal.calibrate.sequential import fit_emulator, history_arrays
+from demcal.calibrate.posterior import sample_posterior, write_posterior
+from demcal.calibrate.posterior_inputs import angle_response
 from demcal.calibrate.sequential_files import load_search
 from demcal.rule_log import to_log
 
@@ -14,18 +15,7 @@ to_log(smk)
 p = smk.params
 names, bounds, final, decisions, history, cheap = load_search(smk.input.factors, smk.input.final,
                                                               smk.input.decisions, p.measure)
-settings = p.calibration["sequential"]
-seed = int(settings["seed"]) + int(final["round"])
-if cheap:  # the two-level emulator the search stopped on
-    em = CoKriging(seed=seed).fit(*history_arrays(cheap, bounds), *history_arrays(history, bounds))
-else:
-    em = fit_emulator(history, bounds, seed)
-sd = settings.get("target_sd_deg")
-source = "calibration.sequential.target_sd_deg" if sd else "calibration.tolerance_deg / 2"
-sd = float(sd) if sd else float(p.tolerance) / 2
-post = sample_posterior([Response(p.measure, em, float(p.target), sd, runs=None, unit="deg")], names, bounds, seed=seed)
-summary = write_posterior(post, Path(smk.output.json).parent, extra={
-    "response": p.measure, "measured": float(p.target), "measured_sd": sd, "measured_sd_source": source,
-    "runs": len(history), "cheap_runs": len(cheap), "emulator_seed": seed, "emulator": type(em).__name__,
-    "note": "from the search's runs only (one fresh seed each); the refine stage's runs share seeds and are left out"})
+angle, facts = angle_response(p.calibration, p.measure, p.target, p.tolerance, history, cheap, bounds, final["round"])
+post = sample_posterior([angle], names, bounds, seed=facts["emulator_seed"])
+summary = write_posterior(post, Path(smk.output.json).parent, extra=facts)
 print(json.dumps(summary, indent=2))

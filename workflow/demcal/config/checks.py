@@ -112,6 +112,10 @@ def check_stages(cfg: dict, source="config"):
     if (cfg.get("calibration", {}).get("fidelities") or {}).get("cheap") and cfg["calibration"].get("method") != "sequential":
         fail("calibration.fidelities", "a cheap fidelity is used by method 'sequential' only: set method: sequential "
                                        "or remove fidelities")
+    if (((cfg.get("calibration", {}).get("posterior") or {}).get("bending") or {}).get("enabled")
+            and cfg["calibration"].get("method") != "sequential"):
+        fail("calibration.posterior.bending.enabled", "the posterior is the sequential search's (method "
+                                                      "'sequential'): set method: sequential or disable it")
     if cfg.get("calibration", {}).get("method") == "sequential":
         check_sequential(cfg, source)
     elif not rs.get("from_screening", False):
@@ -177,6 +181,17 @@ def check_sequential(cfg: dict, source="config"):
         if fid.get("cheap_settings") is not None and fid["cheap_settings"] < n_start:
             fail("calibration.fidelities.cheap_settings", f"{fid['cheap_settings']} is below the expensive start's "
                                                           f"{n_start} settings (the expensive start is its first points)")
+    pb = (cal.get("posterior") or {}).get("bending") or {}
+    if pb.get("enabled"):
+        where = "calibration.posterior.bending"
+        if pb.get("measured_sd_Pa") is None:
+            fail(f"{where}.measured_sd_Pa", "give the standard uncertainty of the measured strength in Pa (the "
+                                            "paper prints no spread: e.g. the lab's sd over its repeats / sqrt(repeats))")
+        if not (cfg.get("bending_test") or {}).get("measured_strength_Pa"):
+            fail(f"{where}.enabled", "bending_test.measured_strength_Pa is the value to match: set it, or disable this")
+        if cfg.get("profile") not in (cfg.get("bending_profiles") or {}):
+            fail(f"{where}.enabled", f"profile {cfg.get('profile')!r} has no bending_profiles entry "
+                                     f"(have {sorted(cfg.get('bending_profiles') or {})})")
     if int(seq.get("max_runs", 60)) < start:
         fail("calibration.sequential.max_runs", f"{seq.get('max_runs')} is below the start design's {start} runs "
                                                 "(start_settings x start_seeds): raise it or shrink the start")
