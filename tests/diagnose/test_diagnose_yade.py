@@ -15,16 +15,11 @@ pytestmark = pytest.mark.yade
 LEVELS = "docs/measurements/2026-12-16-locate/levels.json"
 
 
-# Known defect, found by the fresh-clone CI of bd5b6ec (2026-12-21, docs/diagnosis.md "Known
-# defect: a quantised springback"): this twin's recorded and simulated springback were each the
-# same in every replicate (a ram-travel difference of sampled displacements, quantised by the
-# sampling step), so the Welch standard error was ~3e-10 m and the segment scored 435,466 standard
-# errors, a chi2 of 1.9e11 that no refit can move: hold_relaxation was named but the flagged misfit
-# could not halve. The fix (a resolution floor on quantised segments) is the next session's first
-# task. Until then it is not run in CI: it took 2,465 s of that suite (41 min of one worker) to
-# show this failure; run it by hand with `pytest --runxfail tests/diagnose/test_diagnose_yade.py`.
-@pytest.mark.xfail(reason="known defect: a quantised springback segment with zero noise (docs/diagnosis.md); "
-                          "not run, see the comment", run=False)
+# Found by the fresh-clone CI of bd5b6ec (2026-12-21, docs/diagnosis.md "A quantised springback"):
+# without the resolution floor every replicate's springback fell on one sampling step and the
+# segment scored 435,466 standard errors, a misfit no refit could halve. With it (2026-12-21,
+# `pytest --basetemp /tmp/diag_ci tests/diagnose/test_diagnose_yade.py`, 48 min on 2 shared cores):
+# springback chi2 9.0 (not flagged), the flagged hold decay 13,317 -> 6.3 after the refit.
 def test_twin_then_diagnose_names_the_concealed_hold_relaxation(tmp_path):
     rec, truth = tmp_path / "rec", tmp_path / "truth" / "t.json"
     assert main(["twin", "--config", "config/config.yaml", "--profile", "tiny", "--mechanism", "hold_relaxation",
