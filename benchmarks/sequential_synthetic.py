@@ -30,10 +30,12 @@ def truth(x):
     return 37.0 + 6.0 * x1 - 4.0 * x2 + 2.0 * x1 * x2
 
 
-def one_draw(k: int, tolerance: float, acquisition: str, max_runs: int, target: float = TARGET):
+def one_draw(k: int, tolerance: float, acquisition: str, max_runs: int, target: float = TARGET,
+             threshold: float = 0.9):
     rng = np.random.default_rng(100 + k)
     a, rounds = run_sequential(lambda x, seed: truth(x) + rng.normal(0.0, NOISE_SD), BOUNDS, target, tolerance,
-                               batch=2, seed=k, max_runs=max_runs, acquisition=acquisition)
+                               batch=2, seed=k, max_runs=max_runs, acquisition=acquisition,
+                               threshold=threshold)
     runs = len(history_of(rounds))
     first_true = next((sum(len(r.runs) for r in rounds[: i + 1]) for i, r in enumerate(rounds)
                        if abs(truth(r.assessment["best_coded"]) - target) <= tolerance), None)
@@ -68,29 +70,33 @@ def main(argv=None):
     ap.add_argument("--tolerances", type=float, nargs="+", default=[5.0, 2.0])
     ap.add_argument("--acquisitions", nargs="+", default=["hit", "ei"])
     ap.add_argument("--max-runs", type=int, default=80)
+    ap.add_argument("--thresholds", type=float, nargs="+", default=[0.9],
+                    help="hit probability at which the search hands over (the workflow's calibration.sequential.threshold)")
     ap.add_argument("--target", type=float, default=TARGET,
                     help="deg; 30 puts the on-target band near the x1 = -1 edge (37.36: through the centre)")
     args = ap.parse_args(argv)
     warnings.filterwarnings("ignore")      # sklearn's bound warnings on a few-point GP
     print(f"target {args.target:g} deg, {args.draws} draws")
-    print("| tolerance | acquisition | draws | stopped | runs to stop: median (range) | stop point truly in tol |"
-          " first truly in tol: median | refine runs after: median (range) | calibrated | true error at calibrated: max |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for tol in args.tolerances:
-        for acq in args.acquisitions:
-            t0 = time.process_time()
-            rows = [one_draw(k, tol, acq, args.max_runs, args.target) for k in range(args.draws)]
-            runs = [r[0] for r in rows if r[1]]
-            firsts = [r[3] for r in rows if r[3] is not None]
-            refs = [r[4] for r in rows if r[4] is not None]
-            errs = [abs(r[6]) for r in rows if r[5]]
-            print(f"| {tol:g} | {acq} | {len(rows)} | {sum(r[1] for r in rows)} | "
-                  f"{np.median(runs) if runs else float('nan'):g} ({min(runs, default=0)}-{max(runs, default=0)}) | "
-                  f"{sum(r[2] for r in rows if r[1])} of {len(runs)} | "
-                  f"{np.median(firsts) if firsts else float('nan'):g} | "
-                  f"{np.median(refs) if refs else float('nan'):g} ({min(refs, default=0)}-{max(refs, default=0)}) | "
-                  f"{sum(r[5] for r in rows)} | {max(errs, default=float('nan')):.2f} |", flush=True)
-            print(f"<!-- {time.process_time() - t0:.0f} s CPU -->", flush=True)
+    print("| tolerance | acquisition | threshold | draws | stopped | runs to stop: median (range) | stop point truly in tol |"
+          " first truly in tol: median | refine runs after: median (range) | search + refine: median (range) |"
+          " calibrated | true error at calibrated: max |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for tol, acq, thr in [(t, a, h) for t in args.tolerances for a in args.acquisitions for h in args.thresholds]:
+        t0 = time.process_time()
+        rows = [one_draw(k, tol, acq, args.max_runs, args.target, thr) for k in range(args.draws)]
+        runs = [r[0] for r in rows if r[1]]
+        firsts = [r[3] for r in rows if r[3] is not None]
+        refs = [r[4] for r in rows if r[4] is not None]
+        errs = [abs(r[6]) for r in rows if r[5]]
+        total = [r[0] + r[4] for r in rows if r[4] is not None]
+        print(f"| {tol:g} | {acq} | {thr:g} | {len(rows)} | {sum(r[1] for r in rows)} | "
+              f"{np.median(runs) if runs else float('nan'):g} ({min(runs, default=0)}-{max(runs, default=0)}) | "
+              f"{sum(r[2] for r in rows if r[1])} of {len(runs)} | "
+              f"{np.median(firsts) if firsts else float('nan'):g} | "
+              f"{np.median(refs) if refs else float('nan'):g} ({min(refs, default=0)}-{max(refs, default=0)}) | "
+              f"{np.median(total) if total else float('nan'):g} ({min(total, default=0)}-{max(total, default=0)}) | "
+              f"{sum(r[5] for r in rows)} | {max(errs, default=float('nan')):.2f} |", flush=True)
+        print(f"<!-- {time.process_time() - t0:.0f} s CPU -->", flush=True)
 
 
 if __name__ == "__main__":

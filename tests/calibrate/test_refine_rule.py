@@ -149,3 +149,11 @@ def test_a_close_round_a_few_seeds_short_moves_instead_of_creeping():
     near = Round(0.0, _angles(TARGET - 0.59, sd, need - 2, rng))
     dec = rule.decide([near])
     assert dec.position == 0.0 and dec.n_seeds == need, dec
+
+
+def test_runs_used_counts_a_setting_by_its_most_seeds_never_less():
+    from demcal.calibrate.refine import Round
+    rounds = [Round(0.0, [30.0] * 8), Round(0.1, [35.0] * 4), Round(0.0, [30.0] * 4), Round(0.0, [30.0] * 10)]
+    # 0.0: 10 seeds (its 4-seed return reuses the first 4 of the 8), 0.1: 4 seeds
+    assert RefinementRule.runs_used(rounds) == 14
+    assert RefinementRule.runs_used(rounds[:3]) == 12  # the return with fewer seeds costs nothing

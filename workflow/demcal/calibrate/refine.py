@@ -265,13 +265,14 @@ class RefinementRule:
 
     @staticmethod
     def runs_used(rounds: list[Round]) -> int:
-        """DEM runs spent: a round at an earlier round's setting reuses that round's seeds."""
-        used, best = 0, {}
+        """DEM runs spent: a round at an earlier round's setting reuses that round's seeds (the
+        first n of one seed list), so a setting costs the most seeds any round there asked for; a
+        return with fewer seeds than before costs nothing (it once subtracted, found 2026-12-21)."""
+        most: dict[float, int] = {}
         for r in rounds:
             key = round(r.position, 9)
-            used += r.n - best.get(key, 0)
-            best[key] = max(best.get(key, 0), r.n)
-        return used
+            most[key] = max(most.get(key, 0), r.n)
+        return sum(most.values())
 
 
 def run_refinement(rule: RefinementRule, simulate, max_rounds: int = 50) -> tuple[Decision, list[Round]]:
