@@ -63,7 +63,7 @@ def repeat_config(base: Path, method: str, r: int, jobs: int, lift_factor: float
         cfg["profile"], cfg["profiles"] = name, {name: settings}
         # its runs take longer than the study profile's: the job limit scales with the lift time
         runtime = b.get("job_runtime_min", {}).get(b["profile"], 60)
-        cfg["job_runtime_min"] = {name: int(runtime * max(1.0, b["profiles"][b["profile"]]["lift_speed_factor"] / lift_factor))}
+        cfg["job_runtime_min"] = {name: int(runtime * max(1.0, b["profiles"][b["profile"]].get("lift_speed_factor", 1.0) / lift_factor))}
     shift = 10000 * r
     cfg["screening"] = {"seed_base": int(b["screening"]["seed_base"]) + shift}
     cfg["response_surface"] = {"seed_base": int(b["response_surface"]["seed_base"]) + shift}

@@ -50,11 +50,22 @@ def p_values(rng, draws, *, floor=True, **kw):
 
 def test_crossing_is_interpolated_between_samples():
     rng = np.random.default_rng(0)
-    s = springback_segment(rng, sim_sb=0.004, rec_sb=0.004, sim_step=4e-4, rec_step=1e-4)
+    step = 4e-4
     true_free = 0.004 * (1 - SPRINGBACK_FORCE ** (2 / 3))  # where the force is 1 % of its start
-    # each value within one step of the truth (a sampled position alone is off by up to a step)
-    assert np.all(np.abs(s.sim - true_free) < 4e-4) and np.all(np.abs(s.rec - true_free) < 1e-4)
-    assert abs(s.sim_step - 4e-4) < 1e-12 and abs(s.rec_step - 1e-4) < 1e-12
+    err, nearest = [], []
+    for _ in range(60):
+        c = curve(rng, springback=0.004, step=step, phase=rng.uniform(0, step), sd=0.0)
+        s = next(x for x in compression_segments([c, c], [c]) if x.name == "springback")
+        assert abs(s.sim_step - step) < 1e-12
+        err.append(abs(s.rec[0] - true_free))
+        # the first sample at or below the level, as before the fix: off by up to one step
+        ph = np.asarray(c.phase) == "unload"
+        d, f = np.asarray(c.displacement_m)[ph], np.asarray(c.force_N)[ph]
+        nearest.append(abs(DMAX - d[np.flatnonzero(f <= SPRINGBACK_FORCE * f[0])[0]] - true_free))
+    # uniform grid offsets: the first sample below is off by ~step/2 on average, the interpolated
+    # crossing by much less (the force is smooth over one step here)
+    assert np.mean(nearest) > 0.35 * step, np.mean(nearest) / step
+    assert np.mean(err) < 0.2 * step and max(err) < 0.5 * step, (np.mean(err) / step, max(err) / step)
 
 
 def test_quantised_null_is_flagged_at_its_nominal_rate_only_with_the_floor():

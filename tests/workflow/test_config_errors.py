@@ -117,7 +117,7 @@ CASES = {
     "posterior_bending_one_seed": (_chain(_set("calibration.method", "sequential"),
                                           _set("calibration.posterior", {"bending": {"enabled": True, "seeds": 1,
                                                                                      "measured_sd_Pa": 2500}})),
-                                   "seeds"),
+                                   "['bending']['seeds']"),
 }
 
 

@@ -128,7 +128,7 @@ rule seq_posterior:
         json=f"{SEQ_POSTERIOR_ANGLE}/posterior.json",
         figure=report(f"{SEQ_POSTERIOR_ANGLE}/posterior.png", caption="../report/posterior.rst", category="5. Verification"),
     params:
-        calibration=config["calibration"],
+        calibration=CALIBRATION_DECISIONS,  # the angle's posterior reads the search's settings only
         measure=MEASURE,
         target=config["optimisation"]["target_deg"],
         tolerance=config["calibration"]["tolerance_deg"],
@@ -141,18 +141,26 @@ rule seq_posterior:
 # ---- the bending strength as a second response (calibration.posterior.bending) -----------------
 if SEQ_BENDING_ON:
 
-    rule seq_bending_design:
+    # a checkpoint, so that each mat run is judged by its own levels' content (an ancient input
+    # plus the content as a param, the pb_run pattern): a rerun of the angle's posterior that
+    # writes the same settings (it is deterministic) reruns no mat
+    checkpoint seq_bending_design:
         input:
             sample=f"{SEQ_POSTERIOR_ANGLE}/posterior.csv",
             factors="results/sequential/factors.csv",
         output:
             levels=expand("results/posterior_bending/{point}/levels.json", point=SEQ_BENDING_POINTS),
         params:
-            settings=SEQ_BENDING,
+            # where the mats go, not measured_sd_Pa: a new measurement uncertainty reruns no mat
+            settings={k: SEQ_BENDING[k] for k in ("settings", "seeds", "seed_base")},
         log:
             "logs/posterior_bending/design.log",
         script:
             "../scripts/sequential_bending_design.py"
+
+    def seq_bending_levels(bpoint):
+        """The levels file of one mat setting, through the design checkpoint."""
+        return checkpoints.seq_bending_design.get().output.levels[int(bpoint)]
 
     def seq_bending_runs(wildcards=None):
         from demcal.calibrate.posterior_inputs import bending_seeds
@@ -178,3 +186,5 @@ if SEQ_BENDING_ON:
             "logs/sequential/posterior_joint.log",
         script:
             "../scripts/sequential_posterior_joint.py"
+
+    localrules: seq_bending_design, seq_posterior_joint

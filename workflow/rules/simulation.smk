@@ -95,7 +95,7 @@ use rule pb_run as bending_run with:
 use rule pb_run as seq_bending_run with:
     input:
         code=YADE_CODE["bending"],
-        levels="results/posterior_bending/{bpoint}/levels.json",
+        levels=lambda wc: ancient(seq_bending_levels(wc.bpoint)),
     output:
         result="results/posterior_bending/{bpoint}/runs/{seed}/result.json",
         curve="results/posterior_bending/{bpoint}/runs/{seed}/bending.csv",
@@ -103,7 +103,7 @@ use rule pb_run as seq_bending_run with:
     params:
         test="bending",
         physics=bending_physics_hash(config, PROFILE) if SEQ_BENDING_ON else None,
-        row=None,
+        row=lambda wc: Path(seq_bending_levels(wc.bpoint)).read_text(),  # its setting and seeds: the rerun trigger
         select=lambda wc, input: f"--levels {input.levels} --seed {wc.seed}",
     log:
         "logs/posterior_bending/{bpoint}/run_{seed}.log",

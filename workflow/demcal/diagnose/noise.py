@@ -59,12 +59,14 @@ def standardised_residual(sim, rec, *, rec_n: int | None = None, sim_step: float
         v_rec, n_rec = float(rec.var(ddof=1)), k
         noise = f"{m} seeds and {k} recorded replicates (Welch)"
     else:  # one recorded value, or a mean whose spread is not given: the seed scatter stands in
-        v_rec, n_rec = v_sim, rec_n or 1
+        v_rec, n_rec = max(v_sim, floor_sim), rec_n or 1  # the seed scatter, at least its resolution
         noise = (f"seed noise only ({m} seeds): one recorded value" if n_rec == 1 else
                  f"seed noise only ({m} seeds): recorded mean of {n_rec} repeats, their spread not given")
     a, b = max(v_sim / m, floor_sim), max(v_rec / n_rec, floor_rec)
     se2 = a + b
     if k >= 2:
+        # Welch-Satterthwaite; a floored side is counted as if estimated on its n - 1 df
+        # (conservative: a known floor would add nothing to the denominator)
         df = se2**2 / (a**2 / (m - 1) + b**2 / (k - 1)) if se2 > 0 else float(m + k - 2)
     else:
         df = float(m - 1)

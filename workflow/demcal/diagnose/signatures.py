@@ -35,12 +35,13 @@ class Setting:
 SETTINGS = {
     "particle_shape": Setting({"name": "particle_shape", "aspect_ratio": {"RRS": 2.0}}, "aspect_ratio.RRS", 1.0, 2.0,
                               ("repose", "bending"), "RRS spheres -> 3-sphere rods of length/width 2 (RHB keeps its husk)"),
-    "agglomerates": Setting({"name": "agglomerates", "lump_size": 4, "lump_fraction": 0.3, "bond_strength": 0.1},
-                            "lump_fraction", 0.0, 0.3, ("repose", "bending"),
-                            "at the defaults (10 %, 10 mN) the pour broke most bonds; 30 % lumps of 4 with 0.1 N bonds "
-                            "(top of the bond range) survive it"),
-    "consolidation_adhesion": Setting({"name": "consolidation_adhesion", "growth": 50.0, "cap": 0.01}, "growth", 0.0, 50.0,
-                                      ("repose", "bending"), "2.5x the default growth, default cap"),
+    "agglomerates": Setting({"name": "agglomerates", "lump_size": 10, "lump_fraction": 0.4, "bond_strength": 0.1},
+                            "lump_fraction", 0.0, 0.4, ("repose", "bending"),
+                            "the top of every range: 40 % of the particles in lumps of 10 with 0.1 N bonds (30 % lumps "
+                            "of 4 moved the pile within seed noise, 2026-12-16; the defaults' 10 mN bonds broke in the pour)"),
+    "consolidation_adhesion": Setting({"name": "consolidation_adhesion", "growth": 200.0, "cap": 0.05}, "growth", 0.0, 200.0,
+                                      ("repose", "bending"), "the top of both ranges (growth 50 N/m, cap 0.01 N moved "
+                                      "nothing beyond seed noise, 2026-12-16)"),
     "capillary_bridges": Setting({"name": "capillary_bridges", "moisture_content": 0.06, "mobile_liquid_share": 0.05},
                                  "mobile_liquid_share", 0.0, 0.05, ("repose", "bending"),
                                  "schema defaults; the wet end (0.07, 0.3) stands as a column"),
@@ -190,12 +191,18 @@ def signature_rows(mechanism: str, kind: str, off_folders, on_folders) -> list[d
 
 # ---- the cached measurement -------------------------------------------------------------------
 
+# the arithmetic of a signature from its runs (segments, `effect`): part of a signature file's
+# key, so a change to it recomputes the rows from the cached runs instead of reusing old rows
+# (2: springback interpolated and the resolution floor, 2026-12-21)
+ARITHMETIC = 2
+
+
 def signature_file(out: Path, mechanism: str, kind: str, base_cfg: dict, profile: str, levels: dict, seed_list) -> Path:
-    """DIR/signatures/MECHANISM-KIND-KEY.json; KEY: both sides' run keys and the seeds."""
+    """DIR/signatures/MECHANISM-KIND-KEY.json; KEY: both sides' run keys, the seeds and ARITHMETIC."""
     st = SETTINGS[mechanism]
     cfg = mechanism_config(base_cfg, st.entry)
     k = text_hash(json.dumps([key(kind, base_cfg, profile, levels, None), key(kind, cfg, profile, levels, st.entry),
-                              list(seed_list)]))
+                              list(seed_list), ARITHMETIC]))
     return Path(out) / "signatures" / f"{mechanism}-{kind}-{k}.json"
 
 
