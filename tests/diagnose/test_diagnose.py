@@ -53,7 +53,7 @@ def test_hidden_mechanism_is_located_named_refitted_and_the_flagged_misfit_halve
     assert "pile" in {r["test"] for r in result["located"]}  # the fake's 10 deg steeper cones
     top = result["candidates"][0]
     assert top["name"] == "agglomerates" and top["accepted"]
-    # the fake's truth: S = 1 (10 deg, +30 %); the linear refit from a secant at lump_fraction 0.3
+    # the fake's truth: S = 1 (10 deg, +30 %); the linear refit from a secant at the signature's lump_fraction
     s = top["parameters"]["strength"]
     assert s["interval_95"][0] <= 1.0 + 1e-9 and s["value"] > 0.6
     assert result["fit_after"]["mechanism"] == "agglomerates"

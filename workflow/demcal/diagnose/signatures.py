@@ -35,10 +35,11 @@ class Setting:
 SETTINGS = {
     "particle_shape": Setting({"name": "particle_shape", "aspect_ratio": {"RRS": 2.0}}, "aspect_ratio.RRS", 1.0, 2.0,
                               ("repose", "bending"), "RRS spheres -> 3-sphere rods of length/width 2 (RHB keeps its husk)"),
-    "agglomerates": Setting({"name": "agglomerates", "lump_size": 10, "lump_fraction": 0.4, "bond_strength": 0.1},
+    "agglomerates": Setting({"name": "agglomerates", "lump_size": 6, "lump_fraction": 0.4, "bond_strength": 0.1},
                             "lump_fraction", 0.0, 0.4, ("repose", "bending"),
-                            "the top of every range: 40 % of the particles in lumps of 10 with 0.1 N bonds (30 % lumps "
-                            "of 4 moved the pile within seed noise, 2026-12-16; the defaults' 10 mN bonds broke in the pour)"),
+                            "40 % of the particles in lumps of 6 with 0.1 N bonds (the top of the share and bond "
+                            "ranges): 30 % lumps of 4 moved the pile within seed noise (2026-12-16), lumps of 10 did "
+                            "not fit the tiny mat mould (2026-12-21); the defaults' 10 mN bonds broke in the pour"),
     "consolidation_adhesion": Setting({"name": "consolidation_adhesion", "growth": 200.0, "cap": 0.05}, "growth", 0.0, 200.0,
                                       ("repose", "bending"), "the top of both ranges (growth 50 N/m, cap 0.01 N moved "
                                       "nothing beyond seed noise, 2026-12-16)"),
