@@ -239,3 +239,31 @@ def test_sequential_searches_its_own_factor_list_without_a_response_surface_list
     res = dry_run(tmp_path, cfg)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "seq_decide" in res.stdout
+
+
+def test_posterior_settings_do_not_rerun_the_search(tmp_path):
+    """The search's first decision is made (no YADE: the start design), then the second response is
+    switched on and its measurement uncertainty changed: Snakemake must find the decision up to
+    date (CALIBRATION_DECISIONS keeps calibration.posterior out of the decisions' params)."""
+    cfg = copy.deepcopy(BASE)
+    cfg["calibration"]["method"] = "sequential"
+    cfgfile = tmp_path / "study.yaml"
+    target = "results/sequential/decisions/0.json"
+
+    def smk(*args):
+        cfgfile.write_text(yaml.safe_dump(cfg, sort_keys=False))
+        return subprocess.run([str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(tmp_path),
+                               "--configfile", str(cfgfile), "-j1", *args, "--", target],
+                              capture_output=True, text=True, timeout=300)
+
+    made = smk()
+    assert made.returncode == 0 and (tmp_path / target).is_file(), made.stdout + made.stderr
+    for sd in (2550.0, 5000.0):
+        cfg["calibration"]["posterior"] = {"bending": {"enabled": True, "measured_sd_Pa": sd}}
+        res = smk("-n")
+        assert res.returncode == 0, res.stdout + res.stderr
+        assert "Nothing to be done" in res.stdout + res.stderr, res.stdout + res.stderr
+    # the control: a setting the decisions do read reruns it
+    cfg["calibration"]["sequential"] = {"threshold": 0.8}
+    res = smk("-n")
+    assert "seq_decide" in res.stdout, res.stdout + res.stderr
