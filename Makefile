@@ -32,9 +32,10 @@ $(BIN)/demcal: pyproject.toml
 venv: $(BIN)/demcal
 
 # two pytest workers, one test file each (module-scoped fixtures stay in one worker): the
-# single-core YADE tests then share the 2 cores instead of queueing behind each other
+# single-core YADE tests then share the 2 cores instead of queueing behind each other; files in
+# collection order (--no-loadscope-reorder), which tests/conftest.py starts with the longest
 test: setup
-	$(BIN)/python -m pytest -q -rs -n $(JOBS) --dist loadfile --durations=15 tests
+	$(BIN)/python -m pytest -q -rs -n $(JOBS) --dist loadfile --no-loadscope-reorder --durations=15 tests
 
 # statistics only: no YADE needed
 test-fast: venv
