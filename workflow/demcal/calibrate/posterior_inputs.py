@@ -40,6 +40,18 @@ def angle_response(calibration: dict, measure: str, target: float, tolerance: fl
     return Response(measure, em, float(target), sd, runs=None, unit="deg"), facts
 
 
+def search_angle(inputs, params) -> tuple[list[str], np.ndarray, Response, dict]:
+    """(factor names, bounds, the angle's response, its facts) from a posterior rule's inputs (the
+    search's factors, decisions and final decision) and params (calibration, measure, target,
+    tolerance): what both posterior scripts start from."""
+    from demcal.calibrate.sequential_files import load_search
+    names, bounds, final, _, history, cheap = load_search(inputs.factors, inputs.final, inputs.decisions,
+                                                          params.measure)
+    angle, facts = angle_response(params.calibration, params.measure, params.target, params.tolerance,
+                                  history, cheap, bounds, final["round"])
+    return names, bounds, angle, facts
+
+
 def spread_settings(sample_coded: np.ndarray, k: int) -> np.ndarray:
     """k distinct points of a posterior resample, spread by greedy maximin (coded units)."""
     S = np.asarray(sample_coded, dtype=float)
