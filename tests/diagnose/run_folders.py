@@ -11,6 +11,7 @@ import pandas as pd
 
 from tests.diagnose import synthetic as syn
 from tests.imaging.synthetic import sphere_cone
+from demcal.sim.yade_runner import scripts_fingerprint
 
 RADIUS = 0.002  # m
 BASE_RADIUS = 0.05  # m: ~1,600 spheres, quick to render
@@ -37,7 +38,8 @@ def write_repose_run(folder: Path, *, seed: int, cone_deg: float = 37.0, angle_d
     out.to_csv(folder / "yade" / "particles.csv", index=False)
     angle = cone_deg if angle_deg is None else angle_deg
     (folder / "result.json").write_text(json.dumps({"angle_deg": angle, "angle_image_deg": angle, "seed": seed,
-                                                    "profile": "tiny", "parameters": params(seed, levels)}))
+                                                    "profile": "tiny", "parameters": params(seed, levels),
+                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
     return folder
 
 
@@ -66,5 +68,6 @@ def write_bending_run(folder: Path, *, seed: int, levels=None) -> Path:
                   "stress_raw_Pa": b.stress_Pa, "support_force_N": b.stress_Pa * 1e-3}).to_csv(
         folder / "bending.csv", index=False)
     (folder / "result.json").write_text(json.dumps({"bending_strength_Pa": float(b.stress_Pa.max()), "seed": seed,
-                                                    "profile": "tiny", "parameters": params(seed, levels)}))
+                                                    "profile": "tiny", "parameters": params(seed, levels),
+                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
     return folder

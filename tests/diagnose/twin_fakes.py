@@ -17,6 +17,7 @@ import pandas as pd
 from demcal.diagnose import twin_setting as ts
 from tests.diagnose import synthetic as syn
 from tests.diagnose.run_folders import cone
+from demcal.sim.yade_runner import scripts_fingerprint
 
 CALLS: list[tuple[str, int]] = []
 
@@ -49,7 +50,8 @@ def fake_repose(cfg, profile, seed, levels, folder):
     df = cone(angle, seed)
     df.to_csv(folder / "yade" / "particles.csv", index=False)
     (folder / "result.json").write_text(json.dumps({"angle_deg": angle, "angle_image_deg": angle, "seed": seed,
-                                                    "profile": profile, "parameters": params}))
+                                                    "profile": profile, "parameters": params,
+                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
 
 
 def sim_clock_compression(rng, press_clock: float, hold_clock: float) -> pd.DataFrame:
@@ -86,7 +88,8 @@ def fake_bending(cfg, profile, seed, levels, folder):
     pd.DataFrame({"displacement_m": bc.displacement_m, "stress_Pa": stress, "force_N": stress * 1e-3}).to_csv(
         folder / "bending.csv", index=False)
     (folder / "result.json").write_text(json.dumps({"bending_strength_Pa": float(stress.max()), "seed": seed,
-                                                    "profile": profile, "parameters": params}))
+                                                    "profile": profile, "parameters": params,
+                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
 
 
 def fake_simulate(kind: str):

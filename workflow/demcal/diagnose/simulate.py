@@ -3,8 +3,9 @@ at the calibrated levels, in a cache folder (CACHE/repose/seed_S, CACHE/bending/
 
 Seeds are BASE_SEED, BASE_SEED + 1, ...: fixed, so a rerun gives the same numbers, and apart from
 the calibration's own seeds (1, 2, ...), so the diagnosis is not judged on the runs it was fitted to.
-A folder whose result.json was written with exactly the parameters this run would get is reused;
-one written with other parameters is refused (deleting someone's runs is not ours to do).
+A folder whose result.json was written with exactly the parameters this run would get, by the same
+simulation code (yade_scripts' fingerprint), is reused; one written with other parameters or other
+code is refused (deleting someone's runs is not ours to do).
 """
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import sys
 from pathlib import Path
 
 from demcal.errors import UserError
+from demcal.sim.yade_runner import scripts_fingerprint
 
 BASE_SEED = 101
 
@@ -43,12 +45,17 @@ def cached(folder: Path, params: dict) -> bool:
     if not path.is_file():
         return False
     try:
-        had = json.loads(path.read_text()).get("parameters")
+        result = json.loads(path.read_text())
     except json.JSONDecodeError:
         return False  # a torn write: simulate again
-    if had != json.loads(json.dumps(params)):
+    if result.get("parameters") != json.loads(json.dumps(params)):
         raise UserError(f"{folder}: holds a run with other parameters (config, profile, levels or seed); "
-                        "give another --runs-cache or remove that folder")
+                        "give another cache folder or remove that one")
+    had, now = (result.get("simulation") or {}).get("yade_scripts"), scripts_fingerprint()
+    if had != now:
+        raise UserError(f"{folder}: holds a run made by other simulation code (yade_scripts {had or 'not recorded'}, "
+                        f"now {now}); the same seed may give another packing: remove that folder (or the "
+                        "whole cache) to simulate it again, or give another cache folder")
     return True
 
 

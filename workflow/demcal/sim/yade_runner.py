@@ -7,6 +7,7 @@ for every run; on a shared node that is a remote shell. Debian's /usr/bin/python
 from __future__ import annotations
 
 import functools
+import hashlib
 import json
 import os
 import subprocess
@@ -35,6 +36,18 @@ def yade_pythonpath() -> str:
     raise UserError("YADE is not installed: run `make setup` (apt-get install -y yade)")
 
 
+def scripts_fingerprint() -> str:
+    """Hash of every file under yade_scripts/ (path and content): the simulation code's version.
+    A run's parameters do not say which code made it, and a change of the scene code can move the
+    packing at the same seed (2026-12-21: piles of seed 101 at 32.3 deg before 5699602, 42.3 deg
+    after, same parameters), so caches compare this too (demcal.diagnose.simulate.cached). Not
+    memoised: a long process (a benchmark) must see an edit made while it runs (a few ms per run)."""
+    h = hashlib.sha256()
+    for f in sorted(p for p in YADE_SCRIPTS.rglob("*.py") if "__pycache__" not in p.parts):
+        h.update(f.relative_to(YADE_SCRIPTS).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()[:12]
+
+
 class SimulationError(RuntimeError):
     def __init__(self, message, log_path):
         super().__init__(message)
@@ -56,6 +69,7 @@ def run_script(script: str, params: dict, outdir: Path, timeout=None) -> dict:
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
+    code = scripts_fingerprint()  # before the run: the code it starts with
     params_path = outdir / "params.json"
     params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
     cmd = [SYSTEM_PYTHON, str(YADE_SCRIPTS / script), str(params_path), str(outdir)]
@@ -75,6 +89,7 @@ def run_script(script: str, params: dict, outdir: Path, timeout=None) -> dict:
             result.unlink()
         raise SimulationError(f"{script} failed (exit {returncode}); log {log}:\n{tail}", log)
     out = json.loads(result.read_text())
+    out["yade_scripts"] = code  # which simulation code made this run (caches compare it)
     out["cpu_time_s"] = cpu  # the YADE process' own user + system time (benchmarks compare CPU, not wall)
     return out
 

@@ -1,0 +1,49 @@
+"""A cached run is reused only when the same simulation code made it (no YADE).
+
+A run's parameters do not name the code that made it; on 2026-12-16 piles made before a change of
+the fill code (5699602) were reused after it at the same parameters and seed, and the signatures
+mixed packings of two code versions (docs/mechanisms.md). result.json now records the fingerprint
+of yade_scripts/, and demcal.diagnose.simulate.cached compares it."""
+import json
+import shutil
+
+import pytest
+
+from demcal.diagnose import simulate
+from demcal.errors import UserError
+from demcal.sim import yade_runner
+from demcal.paths import YADE_SCRIPTS
+
+
+def _run(folder, params, code):
+    folder.mkdir(parents=True)
+    sim = {} if code is None else {"yade_scripts": code}
+    (folder / "result.json").write_text(json.dumps({"parameters": params, "simulation": sim}))
+    return folder
+
+
+def test_same_code_reused_other_code_refused(tmp_path):
+    params = {"seed": 101, "profile": "tiny", "factor_levels": {"X9": 0.5}}
+    now = yade_runner.scripts_fingerprint()
+    assert simulate.cached(_run(tmp_path / "same", params, now), params) is True
+    for name, code in (("other", "0123456789ab"), ("unrecorded", None)):
+        with pytest.raises(UserError) as err:
+            simulate.cached(_run(tmp_path / name, params, code), params)
+        assert f"{tmp_path / name}: holds a run made by other simulation code" in str(err.value)
+        assert f"now {now}" in str(err.value)
+    assert simulate.cached(tmp_path / "absent", params) is False
+
+
+def test_fingerprint_follows_the_scripts(tmp_path, monkeypatch):
+    """An edit anywhere under yade_scripts/ changes it; byte-identical copies give the same one."""
+    copy = tmp_path / "yade_scripts"
+    shutil.copytree(YADE_SCRIPTS, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(yade_runner, "YADE_SCRIPTS", copy)
+    first = yade_runner.scripts_fingerprint()
+    assert first == yade_runner.scripts_fingerprint()
+    monkeypatch.setattr(yade_runner, "YADE_SCRIPTS", YADE_SCRIPTS)
+    assert yade_runner.scripts_fingerprint() == first  # the path of the tree is not hashed, only its content
+    monkeypatch.setattr(yade_runner, "YADE_SCRIPTS", copy)
+    module = copy / "demcal_yade" / "packing.py"
+    module.write_text(module.read_text() + "\n# an edit\n")
+    assert yade_runner.scripts_fingerprint() != first
