@@ -13,6 +13,13 @@ reused, so the benchmark resumes where it stopped; every diagnosis shares one ru
 (DIR/cache), so the baseline, its sensitivities and the signatures are paid once.
 The diagnosis never sees the truth: it gets the recordings folder only; the table joins them after.
 
+Sessions start on a bare machine, so what is dear is kept in the repository (--keep, default
+KEPT below): each finished case's twin (recordings folder, truth, times) and diagnosis outputs, and
+the shared run cache packed small (`demcal cache pack`: result.json and the curves/particles a
+diagnosis reads, nothing else). A new run starts from them: twins are not made again, and the
+cache is unpacked first (runs of other simulation code or another math path are left out and
+simulated again), so its diagnoses are warm. `--no-keep` runs from scratch.
+
 Prints one row per case (true mechanism, strength, named, verdict, located segments, flagged misfit
 before/after, wall and CPU seconds of twin and diagnosis) and the totals the issue asks for:
 identification accuracy, false claims on null cases, the out-of-library verdict, the misfit
@@ -23,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -31,6 +39,9 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "config.yaml"
 LEVELS = ROOT / "docs" / "measurements" / "2026-12-16-locate" / "levels.json"  # the default study's calibration
 PROFILE = "tiny"
+KEPT = ROOT / "docs" / "measurements" / "diagnosis-twins"  # committed twins, diagnoses and packed run cache
+ARCHIVE = "run_cache.tar.xz"
+DIAGNOSIS_FILES = ("diagnosis.json", "summary.txt")
 
 # id -> (mechanism, strength, twin seed). Seeds pick disjoint blocks (demcal twin: 20000 + 100 N).
 CASES = {
@@ -66,6 +77,46 @@ def _timed(argv: list[str], log) -> tuple[float, float]:
     if rc != 0:
         raise SystemExit(f"demcal {argv[0]} failed (exit {rc})")
     return time.time() - t0, _children_cpu() - c0
+
+
+def restore(kept: Path, out: Path, log) -> None:
+    """Start OUT from the kept folder: the twins (never made twice) and the packed run cache."""
+    from demcal.diagnose.run_archive import unpack
+    for truth in sorted((kept / "truth").glob("*.json")):
+        case = truth.stem
+        rec, dst = kept / "cases" / case / "recordings", out / "cases" / case
+        if (out / "truth" / truth.name).is_file() or not rec.is_dir():
+            continue
+        shutil.copytree(rec, dst / "recordings", dirs_exist_ok=True)
+        if (kept / "cases" / case / "times.json").is_file():
+            times = json.loads((kept / "cases" / case / "times.json").read_text())
+            twin_only = {k: v for k, v in times.items() if k.startswith("twin_")}
+            (dst / "times.json").write_text(json.dumps(twin_only, indent=1))
+        (out / "truth").mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(truth, out / "truth" / truth.name)  # last: marks the twin finished
+        log(f"{case}: twin restored from {kept}")
+    if (kept / ARCHIVE).is_file():
+        unpack(kept / ARCHIVE, out / "cache", log=log)
+
+
+def keep(case: str, out: Path, kept: Path, code_commit: str | None, log) -> None:
+    """Copy a finished case into the kept folder and repack the shared run cache there."""
+    from demcal.diagnose.run_archive import pack
+    src, dst = out / "cases" / case, kept / "cases" / case
+    if (src / "recordings").is_dir():
+        shutil.copytree(src / "recordings", dst / "recordings", dirs_exist_ok=True)
+    for name in DIAGNOSIS_FILES:
+        if (src / "diagnosis" / name).is_file():
+            (dst / "diagnosis").mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src / "diagnosis" / name, dst / "diagnosis" / name)
+    if (src / "times.json").is_file():
+        shutil.copyfile(src / "times.json", dst / "times.json")
+    (kept / "truth").mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(out / "truth" / f"{case}.json", kept / "truth" / f"{case}.json")
+    if (out / "cache").is_dir():
+        m = pack(out / "cache", kept / ARCHIVE, code_commit=code_commit, repo=ROOT,
+                 note="benchmarks/diagnosis_twins.py shared cache (tiny, config/config.yaml at the 2026-12-16 levels)")
+        log(f"{case}: kept in {kept}; {m['runs']} runs packed in {kept / ARCHIVE}")
 
 
 def run_case(case: str, out: Path, jobs: int, seeds: int, log) -> dict:
@@ -148,6 +199,12 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=3, help="diagnosis seeds per setting (default 3)")
     ap.add_argument("--list", action="store_true", help="print the cases and exit")
     ap.add_argument("--table-only", action="store_true", help="table of the finished cases, no simulation")
+    ap.add_argument("--keep", default=str(KEPT), help=f"committed folder to start from and add finished cases to "
+                                                      f"(default {KEPT.relative_to(ROOT)})")
+    ap.add_argument("--no-keep", action="store_true", help="neither start from nor add to the kept folder")
+    ap.add_argument("--code-commit", default=None,
+                    help="commit the cache's runs were made from, for runs that do not record their code "
+                         "(made before 2026-12-21; see demcal cache pack)")
     a = ap.parse_args(argv)
     if a.list:
         for k, v in CASES.items():
@@ -160,11 +217,20 @@ def main(argv=None) -> int:
         sys.stderr.write(f"diagnosis_twins: {msg}\n")
         sys.stderr.flush()
 
+    kept = None if a.no_keep else Path(a.keep)
+    if kept is not None and not a.table_only:
+        restore(kept, out, log)
     if not a.table_only:
         for case in a.cases or CASES:
             run_case(case, out, a.jobs, a.seeds, log)
+            if kept is not None:
+                keep(case, out, kept, a.code_commit, log)
             print(write_table([r for c in CASES if (r := row(c, out))], out), flush=True)
-    print(write_table([r for c in CASES if (r := row(c, out))], out))
+    text = write_table([r for c in CASES if (r := row(c, out))], out)
+    if kept is not None and not a.table_only:
+        for name in ("table.md", "table.csv"):
+            shutil.copyfile(out / name, kept / name)
+    print(text)
     return 0
 
 

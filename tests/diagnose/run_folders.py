@@ -11,7 +11,7 @@ import pandas as pd
 
 from tests.diagnose import synthetic as syn
 from tests.imaging.synthetic import sphere_cone
-from demcal.sim.yade_runner import scripts_fingerprint
+from demcal.sim.yade_runner import code_identity
 
 RADIUS = 0.002  # m
 BASE_RADIUS = 0.05  # m: ~1,600 spheres, quick to render
@@ -39,7 +39,7 @@ def write_repose_run(folder: Path, *, seed: int, cone_deg: float = 37.0, angle_d
     angle = cone_deg if angle_deg is None else angle_deg
     (folder / "result.json").write_text(json.dumps({"angle_deg": angle, "angle_image_deg": angle, "seed": seed,
                                                     "profile": "tiny", "parameters": params(seed, levels),
-                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
+                                                    "simulation": {"code": code_identity()}}))
     return folder
 
 
@@ -69,5 +69,5 @@ def write_bending_run(folder: Path, *, seed: int, levels=None) -> Path:
         folder / "bending.csv", index=False)
     (folder / "result.json").write_text(json.dumps({"bending_strength_Pa": float(b.stress_Pa.max()), "seed": seed,
                                                     "profile": "tiny", "parameters": params(seed, levels),
-                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
+                                                    "simulation": {"code": code_identity()}}))
     return folder

@@ -17,19 +17,20 @@ from demcal.paths import YADE_SCRIPTS
 
 def _run(folder, params, code):
     folder.mkdir(parents=True)
-    sim = {} if code is None else {"yade_scripts": code}
+    sim = {} if code is None else {"code": code}
     (folder / "result.json").write_text(json.dumps({"parameters": params, "simulation": sim}))
     return folder
 
 
 def test_same_code_reused_other_code_refused(tmp_path):
     params = {"seed": 101, "profile": "tiny", "factor_levels": {"X9": 0.5}}
-    now = yade_runner.scripts_fingerprint()
+    now = yade_runner.code_identity()
     assert simulate.cached(_run(tmp_path / "same", params, now), params) is True
-    for name, code in (("other", "0123456789ab"), ("unrecorded", None)):
+    for name, code in (("other", {**now, "yade_scripts": "0123456789ab"}), ("other_math", {**now, "math": "portable"}),
+                       ("unrecorded", None)):
         with pytest.raises(UserError) as err:
             simulate.cached(_run(tmp_path / name, params, code), params)
-        assert f"{tmp_path / name}: holds a run made by other simulation code" in str(err.value)
+        assert f"{tmp_path / name}: holds a run made by other simulation code or math path" in str(err.value)
         assert f"now {now}" in str(err.value)
     assert simulate.cached(tmp_path / "absent", params) is False
 
@@ -47,3 +48,17 @@ def test_fingerprint_follows_the_scripts(tmp_path, monkeypatch):
     module = copy / "demcal_yade" / "packing.py"
     module.write_text(module.read_text() + "\n# an edit\n")
     assert yade_runner.scripts_fingerprint() != first
+
+
+def test_portable_math_masks_the_cpu_variants(monkeypatch):
+    """DEMCAL_PORTABLE_MATH=1 puts the masks into the YADE process' environment and names the path."""
+    monkeypatch.setenv("DEMCAL_PORTABLE_MATH", "1")
+    monkeypatch.setenv("GLIBC_TUNABLES", "glibc.malloc.check=0")
+    monkeypatch.setattr(yade_runner, "yade_pythonpath", lambda: "/nowhere")
+    env = yade_runner.yade_env()
+    assert env["GLIBC_TUNABLES"] == "glibc.malloc.check=0:" + yade_runner.PORTABLE_GLIBC
+    assert env["NPY_DISABLE_CPU_FEATURES"] == yade_runner.PORTABLE_NUMPY
+    assert yade_runner.code_identity()["math"] == "portable"
+    monkeypatch.setenv("DEMCAL_PORTABLE_MATH", "0")
+    assert "NPY_DISABLE_CPU_FEATURES" not in yade_runner.yade_env()
+    assert yade_runner.code_identity()["math"] != "portable"

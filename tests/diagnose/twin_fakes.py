@@ -17,7 +17,7 @@ import pandas as pd
 from demcal.diagnose import twin_setting as ts
 from tests.diagnose import synthetic as syn
 from tests.diagnose.run_folders import cone
-from demcal.sim.yade_runner import scripts_fingerprint
+from demcal.sim.yade_runner import code_identity
 
 CALLS: list[tuple[str, int]] = []
 
@@ -51,7 +51,7 @@ def fake_repose(cfg, profile, seed, levels, folder):
     df.to_csv(folder / "yade" / "particles.csv", index=False)
     (folder / "result.json").write_text(json.dumps({"angle_deg": angle, "angle_image_deg": angle, "seed": seed,
                                                     "profile": profile, "parameters": params,
-                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
+                                                    "simulation": {"code": code_identity()}}))
 
 
 def sim_clock_compression(rng, press_clock: float, hold_clock: float) -> pd.DataFrame:
@@ -89,7 +89,7 @@ def fake_bending(cfg, profile, seed, levels, folder):
         folder / "bending.csv", index=False)
     (folder / "result.json").write_text(json.dumps({"bending_strength_Pa": float(stress.max()), "seed": seed,
                                                     "profile": profile, "parameters": params,
-                                                    "simulation": {"yade_scripts": scripts_fingerprint()}}))
+                                                    "simulation": {"code": code_identity()}}))
 
 
 def fake_simulate(kind: str):

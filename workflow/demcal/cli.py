@@ -20,6 +20,7 @@ SUBCOMMANDS = {
     "signatures": ("demcal.diagnose.signatures_cli", "measure what each candidate mechanism moves, against the seed noise"),
     "diagnose": ("demcal.diagnose.diagnose_cli", "locate a mismatch, name the physics left out, refit it and re-simulate"),
     "twin": ("demcal.diagnose.twin_cli", "recordings from YADE with a hidden, concealed mechanism (truth kept apart)"),
+    "cache": ("demcal.diagnose.cache_cli", "pack a diagnosis run cache into a small archive, or unpack one into a cache"),
 }
 
 

@@ -199,11 +199,14 @@ ARITHMETIC = 2
 
 
 def signature_file(out: Path, mechanism: str, kind: str, base_cfg: dict, profile: str, levels: dict, seed_list) -> Path:
-    """DIR/signatures/MECHANISM-KIND-KEY.json; KEY: both sides' run keys, the seeds and ARITHMETIC."""
+    """DIR/signatures/MECHANISM-KIND-KEY.json; KEY: both sides' run keys, the seeds, ARITHMETIC and the
+    simulation code's identity (rows from runs of other code are not reused; their runs are
+    refused by demcal.diagnose.simulate.cached)."""
+    from demcal.sim.yade_runner import code_identity
     st = SETTINGS[mechanism]
     cfg = mechanism_config(base_cfg, st.entry)
     k = text_hash(json.dumps([key(kind, base_cfg, profile, levels, None), key(kind, cfg, profile, levels, st.entry),
-                              list(seed_list), ARITHMETIC]))
+                              list(seed_list), ARITHMETIC, code_identity()]))
     return Path(out) / "signatures" / f"{mechanism}-{kind}-{k}.json"
 
 

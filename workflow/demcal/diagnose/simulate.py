@@ -4,8 +4,8 @@ at the calibrated levels, in a cache folder (CACHE/repose/seed_S, CACHE/bending/
 Seeds are BASE_SEED, BASE_SEED + 1, ...: fixed, so a rerun gives the same numbers, and apart from
 the calibration's own seeds (1, 2, ...), so the diagnosis is not judged on the runs it was fitted to.
 A folder whose result.json was written with exactly the parameters this run would get, by the same
-simulation code (yade_scripts' fingerprint), is reused; one written with other parameters or other
-code is refused (deleting someone's runs is not ours to do).
+simulation code on the same math path (demcal.sim.yade_runner.code_identity), is reused; one written
+with other parameters or other code is refused (deleting someone's runs is not ours to do).
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from demcal.errors import UserError
-from demcal.sim.yade_runner import scripts_fingerprint
+from demcal.sim.yade_runner import code_identity
 
 BASE_SEED = 101
 
@@ -51,9 +51,9 @@ def cached(folder: Path, params: dict) -> bool:
     if result.get("parameters") != json.loads(json.dumps(params)):
         raise UserError(f"{folder}: holds a run with other parameters (config, profile, levels or seed); "
                         "give another cache folder or remove that one")
-    had, now = (result.get("simulation") or {}).get("yade_scripts"), scripts_fingerprint()
+    had, now = (result.get("simulation") or {}).get("code"), code_identity()
     if had != now:
-        raise UserError(f"{folder}: holds a run made by other simulation code (yade_scripts {had or 'not recorded'}, "
+        raise UserError(f"{folder}: holds a run made by other simulation code or math path ({had or 'not recorded'}; "
                         f"now {now}); the same seed may give another packing: remove that folder (or the "
                         "whole cache) to simulate it again, or give another cache folder")
     return True

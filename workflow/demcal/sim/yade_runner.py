@@ -40,7 +40,7 @@ def scripts_fingerprint() -> str:
     """Hash of every file under yade_scripts/ (path and content): the simulation code's version.
     A run's parameters do not say which code made it, and a change of the scene code can move the
     packing at the same seed (2026-12-21: piles of seed 101 at 32.3 deg before 5699602, 42.3 deg
-    after, same parameters), so caches compare this too (demcal.diagnose.simulate.cached). Not
+    after, same parameters), so caches compare it too (code_identity; demcal.diagnose.simulate.cached). Not
     memoised: a long process (a benchmark) must see an edit made while it runs (a few ms per run)."""
     h = hashlib.sha256()
     for f in sorted(p for p in YADE_SCRIPTS.rglob("*.py") if "__pycache__" not in p.parts):
@@ -54,11 +54,48 @@ class SimulationError(RuntimeError):
         self.log_path = log_path
 
 
+# glibc picks libm's exp/pow/sin/... per CPU (FMA / AVX2 variants) and numpy its SIMD loops; the last
+# bits differ, and a chaotic pour turns them into another packing: a tiny pile of seed 102 stands at
+# 42.08 deg on an AVX2+FMA CPU and at 38.48 deg with those variants masked, at the same wall time
+# (docs/measurements/2026-12-21-cpu-math). Masking them gives every x86-64 CPU the same path.
+PORTABLE_GLIBC = "glibc.cpu.hwcaps=-AVX512F,-AVX2,-FMA,-FMA4,-AVX"
+PORTABLE_NUMPY = "AVX512F AVX512CD AVX512_SKX AVX512_CLX AVX512_CNL AVX512_ICL AVX2 FMA3 AVX F16C"
+
+
+def portable_math() -> bool:
+    """DEMCAL_PORTABLE_MATH=1: YADE runs on the CPU-independent math path (opt-in until the test
+    suite has been validated on it; then the default)."""
+    return os.environ.get("DEMCAL_PORTABLE_MATH", "0") == "1"
+
+
+def math_path() -> str:
+    """Which math variants a YADE run here gets: 'portable' (masked), else the CPU's FMA/AVX2
+    support as glibc sees it (/proc/cpuinfo flags), or the machine type off x86-64."""
+    import platform
+    if portable_math():
+        return "portable"
+    if platform.machine() not in ("x86_64", "AMD64"):
+        return platform.machine()
+    try:
+        flags = next((ln.split(":", 1)[1].split() for ln in open("/proc/cpuinfo") if ln.startswith("flags")), [])
+    except OSError:
+        flags = []
+    return "x86-64 " + ("fma+avx2" if {"fma", "avx2"} <= set(flags) else "no fma/avx2")
+
+
+def code_identity() -> dict:
+    """What besides the parameters decides a run's numbers: the scene code and the math path."""
+    return {"yade_scripts": scripts_fingerprint(), "math": math_path()}
+
+
 def yade_env() -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = yade_pythonpath()
     env["OMP_NUM_THREADS"] = "1"   # -j1 is bit-reproducible and OpenMP gains little here
     env.pop("PYTHONHOME", None)
+    if portable_math():
+        env["GLIBC_TUNABLES"] = ":".join(t for t in (env.get("GLIBC_TUNABLES"), PORTABLE_GLIBC) if t)
+        env["NPY_DISABLE_CPU_FEATURES"] = PORTABLE_NUMPY
     return env
 
 
@@ -69,7 +106,7 @@ def run_script(script: str, params: dict, outdir: Path, timeout=None) -> dict:
     """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    code = scripts_fingerprint()  # before the run: the code it starts with
+    code = code_identity()  # before the run: the code it starts with
     params_path = outdir / "params.json"
     params_path.write_text(json.dumps(params, indent=2, sort_keys=True) + "\n")
     cmd = [SYSTEM_PYTHON, str(YADE_SCRIPTS / script), str(params_path), str(outdir)]
@@ -89,7 +126,7 @@ def run_script(script: str, params: dict, outdir: Path, timeout=None) -> dict:
             result.unlink()
         raise SimulationError(f"{script} failed (exit {returncode}); log {log}:\n{tail}", log)
     out = json.loads(result.read_text())
-    out["yade_scripts"] = code  # which simulation code made this run (caches compare it)
+    out["code"] = code  # which scene code and math path made this run (caches compare it)
     out["cpu_time_s"] = cpu  # the YADE process' own user + system time (benchmarks compare CPU, not wall)
     return out
 

@@ -1,0 +1,42 @@
+"""`demcal cache pack|unpack`: a diagnosis run cache as a small committed archive (run_archive).
+
+    demcal cache pack --cache DIR --out FILE.tar.xz [--code-commit C] [--note TEXT]
+    demcal cache unpack FILE.tar.xz --cache DIR
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from demcal.errors import UserError
+
+
+def add_arguments(p) -> None:
+    sub = p.add_subparsers(dest="action", required=True)
+    a = sub.add_parser("pack", help="archive the runs of a cache folder (what a diagnosis reads back)")
+    a.add_argument("--cache", required=True, help="the cache folder (e.g. results/benchmarks/diagnosis_twins/cache)")
+    a.add_argument("--out", required=True, help="the archive to write (.tar.xz)")
+    a.add_argument("--code-commit", default=None,
+                   help="git commit the runs without a recorded yade_scripts fingerprint were made from (stamped)")
+    a.add_argument("--note", default="", help="a line kept in the archive's manifest (what made these runs)")
+    b = sub.add_parser("unpack", help="add an archive's runs to a cache folder (nothing overwritten)")
+    b.add_argument("archive")
+    b.add_argument("--cache", required=True)
+
+
+def run(args) -> int:
+    from demcal.diagnose import run_archive
+    if args.action == "pack":
+        if not Path(args.cache).is_dir():
+            raise UserError(f"--cache {args.cache}: no such folder")
+        if not str(args.out).endswith(".tar.xz"):
+            raise UserError(f"--out {args.out}: the archive is written as .tar.xz; name it so")
+        manifest = run_archive.pack(Path(args.cache), Path(args.out), code_commit=args.code_commit, note=args.note)
+        print(json.dumps(manifest, indent=1))
+        if manifest["left_out_unrecorded_code"]:
+            print(f"demcal cache: {len(manifest['left_out_unrecorded_code'])} run(s) left out: their result.json does "
+                  "not name the simulation code (give --code-commit if you know it)", file=sys.stderr)
+        return 0
+    run_archive.unpack(Path(args.archive), Path(args.cache), log=lambda m: print(f"demcal cache: {m}", file=sys.stderr))
+    return 0
