@@ -75,6 +75,19 @@ def test_unrecorded_runs_stamped_with_the_named_commit(tmp_path):
     assert run_archive.unpack(archive, tmp_path / "fresh", log=lambda m: None)["added"] == 3
 
 
+@pytest.mark.skipif(not (ROOT / ".git").exists(), reason="needs the git checkout")
+def test_stamp_in_place_makes_old_runs_reusable(tmp_path):
+    if subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "yade_scripts"],
+                      capture_output=True, text=True).stdout:
+        pytest.skip("yade_scripts has uncommitted edits")
+    cache, *_ = _cache(tmp_path)
+    old = cache / "runs" / "repose" / "old-0" / "repose" / "seed_102"
+    with pytest.raises(Exception, match="not recorded"):
+        simulate.cached(old, params(102))
+    assert run_archive.stamp(cache, "HEAD", repo=ROOT) == 1  # only the run without a code identity
+    assert simulate.cached(old, params(102)) is True
+
+
 def test_bad_archive_named(tmp_path, capsys):
     bad = tmp_path / "x.tar.xz"
     bad.write_text("not an archive")

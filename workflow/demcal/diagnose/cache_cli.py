@@ -2,6 +2,7 @@
 
     demcal cache pack --cache DIR --out FILE.tar.xz [--code-commit C] [--note TEXT]
     demcal cache unpack FILE.tar.xz --cache DIR
+    demcal cache stamp --cache DIR --code-commit C      # runs made before runs named their code
 """
 from __future__ import annotations
 
@@ -23,6 +24,9 @@ def add_arguments(p) -> None:
     b = sub.add_parser("unpack", help="add an archive's runs to a cache folder (nothing overwritten)")
     b.add_argument("archive")
     b.add_argument("--cache", required=True)
+    c = sub.add_parser("stamp", help="write the code identity into runs that lack it, in place")
+    c.add_argument("--cache", required=True, help="folder searched for run folders (any depth)")
+    c.add_argument("--code-commit", required=True, help="git commit those runs were made from, on this machine")
 
 
 def run(args) -> int:
@@ -37,6 +41,12 @@ def run(args) -> int:
         if manifest["left_out_unrecorded_code"]:
             print(f"demcal cache: {len(manifest['left_out_unrecorded_code'])} run(s) left out: their result.json does "
                   "not name the simulation code (give --code-commit if you know it)", file=sys.stderr)
+        return 0
+    if args.action == "stamp":
+        if not Path(args.cache).is_dir():
+            raise UserError(f"--cache {args.cache}: no such folder")
+        n = run_archive.stamp(Path(args.cache), args.code_commit)
+        print(f"demcal cache: {n} run(s) in {args.cache} stamped as made from {args.code_commit}", file=sys.stderr)
         return 0
     run_archive.unpack(Path(args.archive), Path(args.cache), log=lambda m: print(f"demcal cache: {m}", file=sys.stderr))
     return 0

@@ -51,6 +51,26 @@ def commit_fingerprint(commit: str, repo: Path) -> str:
             yade_runner.YADE_SCRIPTS = old
 
 
+def stamp(cache: Path, code_commit: str, *, repo: Path | None = None) -> int:
+    """Write the code identity into every run folder under cache that lacks one, in place (runs made
+    before runs recorded it, 2026-12-21): code_commit's yade_scripts hash and this machine's math
+    path, which the caller vouches for. Returns how many were stamped."""
+    from demcal.files import write_json_atomic
+    from demcal.sim.yade_runner import math_path
+    code = {"yade_scripts": commit_fingerprint(code_commit, repo or Path.cwd()), "math": math_path()}
+    n = 0
+    for folder in run_folders(cache):
+        result = json.loads((folder / "result.json").read_text())
+        sim = result.setdefault("simulation", {})
+        if sim.get("code"):
+            continue
+        sim["code"] = dict(code)
+        sim["code_source"] = f"stamped in place: made from commit {code_commit} on this machine"
+        write_json_atomic(folder / "result.json", result)
+        n += 1
+    return n
+
+
 def pack(cache: Path, archive: Path, *, code_commit: str | None = None, repo: Path | None = None,
          note: str = "") -> dict:
     """Write archive (tar.xz) from cache; returns the manifest. A run whose result.json does not
