@@ -40,7 +40,7 @@ CONFIG = ROOT / "config" / "config.yaml"
 LEVELS = ROOT / "docs" / "measurements" / "2026-12-16-locate" / "levels.json"  # the default study's calibration
 PROFILE = "tiny"
 KEPT = ROOT / "docs" / "measurements" / "diagnosis-twins"  # committed twins, diagnoses and packed run cache
-ARCHIVE = "run_cache.tar.xz"
+ARCHIVE = "run_cache"  # demcal cache pack's folder: one tar.xz per setting
 DIAGNOSIS_FILES = ("diagnosis.json", "summary.txt")
 
 # id -> (mechanism, strength, twin seed). Seeds pick disjoint blocks (demcal twin: 20000 + 100 N).
@@ -95,7 +95,7 @@ def restore(kept: Path, out: Path, log) -> None:
         (out / "truth").mkdir(parents=True, exist_ok=True)
         shutil.copyfile(truth, out / "truth" / truth.name)  # last: marks the twin finished
         log(f"{case}: twin restored from {kept}")
-    if (kept / ARCHIVE).is_file():
+    if (kept / ARCHIVE).is_dir():
         unpack(kept / ARCHIVE, out / "cache", log=log)
 
 

@@ -32,12 +32,17 @@ def _cache(tmp_path):
 
 def test_pack_unpack_round_trip(tmp_path):
     cache, pile, mat = _cache(tmp_path)
-    archive = tmp_path / "runs.tar.xz"
+    archive = tmp_path / "archives"
     assert main(["cache", "pack", "--cache", str(cache), "--out", str(archive), "--note", "test"]) == 0
-    names = tarfile.open(archive).getnames()
-    assert "runs/runs/repose/off-abc/repose/seed_101/yade/particles.csv" in names
+    files = sorted(p.name for p in archive.iterdir())
+    assert files == ["manifest.json", "runs__bending__off-def__bending.tar.xz", "runs__repose__off-abc__repose.tar.xz"]
+    names = [n for f in archive.glob("*.tar.xz") for n in tarfile.open(f).getnames()]
+    assert "runs/repose/off-abc/repose/seed_101/yade/particles.csv" in names
     assert not [n for n in names if n.endswith(("pile.png", "log.txt"))]
     assert not [n for n in names if "seed_102" in n]  # its code is not known: left out
+    first = {f.name: f.read_bytes() for f in archive.glob("*.tar.xz")}
+    run_archive.pack(cache, archive, note="test")
+    assert first == {f.name: f.read_bytes() for f in archive.glob("*.tar.xz")}  # same runs, same bytes
     fresh = tmp_path / "fresh"
     counts = run_archive.unpack(archive, fresh, log=lambda m: None)
     assert counts == {"added": 2, "kept": 0, "other_code": 0}
@@ -53,7 +58,7 @@ def test_pack_unpack_round_trip(tmp_path):
 
 def test_runs_of_other_code_left_out(tmp_path, monkeypatch):
     cache, *_ = _cache(tmp_path)
-    archive = tmp_path / "runs.tar.xz"
+    archive = tmp_path / "archives"
     run_archive.pack(cache, archive)
     monkeypatch.setattr(yade_runner, "math_path", lambda: "another math path")
     assert run_archive.unpack(archive, tmp_path / "fresh", log=lambda m: None) == {
@@ -68,7 +73,7 @@ def test_unrecorded_runs_stamped_with_the_named_commit(tmp_path):
     if dirty:
         pytest.skip("yade_scripts has uncommitted edits: HEAD's fingerprint is not today's")
     cache, *_ = _cache(tmp_path)
-    archive = tmp_path / "runs.tar.xz"
+    archive = tmp_path / "archives"
     manifest = run_archive.pack(cache, archive, code_commit="HEAD", repo=ROOT)
     assert manifest["runs"] == 3 and manifest["left_out_unrecorded_code"] == []
     assert manifest["code"] == {json.dumps(yade_runner.code_identity(), sort_keys=True): 3}
@@ -89,7 +94,23 @@ def test_stamp_in_place_makes_old_runs_reusable(tmp_path):
 
 
 def test_bad_archive_named(tmp_path, capsys):
+    assert main(["cache", "unpack", str(tmp_path), "--cache", str(tmp_path / "c")]) == 2
+    assert f"{tmp_path}: not a run archive folder" in capsys.readouterr().err
+    (tmp_path / "manifest.json").write_text("{}")
     bad = tmp_path / "x.tar.xz"
     bad.write_text("not an archive")
-    assert main(["cache", "unpack", str(bad), "--cache", str(tmp_path / "c")]) == 2
+    assert main(["cache", "unpack", str(tmp_path), "--cache", str(tmp_path / "c")]) == 2
     assert f"{bad}: not a run archive" in capsys.readouterr().err
+
+
+def test_bending_curve_cut_to_what_is_read(tmp_path):
+    """The packed bending.csv keeps the displacement and stress text exactly, nothing else."""
+    cache, _, mat = _cache(tmp_path)
+    run_archive.pack(cache, tmp_path / "a")
+    run_archive.unpack(tmp_path / "a", tmp_path / "fresh", log=lambda m: None)
+    back = (tmp_path / "fresh" / mat.relative_to(cache) / "bending.csv").read_text().splitlines()
+    orig = (mat / "bending.csv").read_text().splitlines()
+    assert back[0] == "displacement_m,stress_Pa"
+    cols = orig[0].split(",")
+    assert back[1:] == [",".join(r.split(",")[cols.index(c)] for c in ("displacement_m", "stress_Pa"))
+                        for r in orig[1:]]

@@ -2,9 +2,11 @@
 
 Sessions here start on a bare machine: a cache folder (demcal diagnose --cache, the signatures',
 the twins benchmark's) does not survive, and its cold start (baseline, sensitivities, six
-signatures: ~50 min at tiny on 2 cores) would be paid again each time. An archive keeps of every
-run folder only what a diagnosis reads back (result.json, the mat's compression.csv and
-bending.csv, the pile's yade/particles.csv; no logs, images or bond tables), as tar.xz.
+signatures: ~50 min at tiny on 2 cores) would be paid again each time. The archives keep of every
+run folder only what a diagnosis reads back (result.json, the mat's compression.csv, the
+displacement and stress columns of its bending.csv, the pile's yade/particles.csv; no logs,
+images or bond tables), one tar.xz per setting, so that adding runs adds files rather than
+rewriting one large one in the repository's history.
 
 Unpacking never overwrites: a run folder already in the cache is kept, and a run made by other
 simulation code or on another math path (its result.json's simulation.code differs from
@@ -14,6 +16,7 @@ recomputed from the runs without simulating.
 """
 from __future__ import annotations
 
+import csv
 import io
 import json
 import subprocess
@@ -24,6 +27,7 @@ from pathlib import Path
 from demcal.errors import UserError
 
 KEPT = ("result.json", "compression.csv", "bending.csv", "yade/particles.csv")
+BENDING_COLUMNS = ("displacement_m", "stress_Pa")  # what demcal.diagnose.simulated.bending_curve reads
 MANIFEST = "manifest.json"
 
 
@@ -71,81 +75,108 @@ def stamp(cache: Path, code_commit: str, *, repo: Path | None = None) -> int:
     return n
 
 
-def pack(cache: Path, archive: Path, *, code_commit: str | None = None, repo: Path | None = None,
+def _slim(name: str, src: Path) -> bytes:
+    """The bytes kept of one file: result.json with its code identity, bending.csv cut to the
+    columns the diagnosis reads (the other fields' text dropped, the kept ones unchanged), the rest
+    as they are."""
+    data = src.read_bytes()
+    if name != "bending.csv":
+        return data
+    rows = list(csv.reader(io.StringIO(data.decode())))
+    idx = [rows[0].index(c) for c in BENDING_COLUMNS if c in rows[0]]
+    out = io.StringIO()
+    csv.writer(out, lineterminator="\n").writerows([[r[i] for i in idx] for r in rows if r])
+    return out.getvalue().encode()
+
+
+def _group(rel: Path) -> str:
+    """Archive name of a run folder: its setting folder (the parent of seed_S), '/' as '__'."""
+    return "__".join(rel.parent.parts) or "runs"
+
+
+def _add(tar, name: str, data: bytes) -> None:
+    info = tarfile.TarInfo(name)
+    info.size, info.mtime = len(data), 0  # no times, owners or order from the disk: same runs, same bytes
+    tar.addfile(info, io.BytesIO(data))
+
+
+def pack(cache: Path, out: Path, *, code_commit: str | None = None, repo: Path | None = None,
          note: str = "") -> dict:
-    """Write archive (tar.xz) from cache; returns the manifest. A run whose result.json does not
-    name its code is stamped with code_commit's yade_scripts fingerprint and this machine's math
-    path when a commit is given (the caller vouches that the run was made from that commit, here),
-    else left out."""
+    """Write folder out: one tar.xz per setting (a setting's seeds together) and manifest.json;
+    returns the manifest. Archives are byte-for-byte the same when their runs are, so a repacked
+    folder changes in git only where runs were added. A run whose result.json does not name its
+    code is stamped with code_commit's yade_scripts hash and this machine's math path when a
+    commit is given (the caller vouches that the run was made from that commit, here), else left
+    out."""
     from demcal.sim.yade_runner import math_path
-    cache = Path(cache)
-    stamp = {"yade_scripts": commit_fingerprint(code_commit, repo or Path.cwd()), "math": math_path()} \
+    cache, out = Path(cache), Path(out)
+    code = {"yade_scripts": commit_fingerprint(code_commit, repo or Path.cwd()), "math": math_path()} \
         if code_commit else None
-    packed, unstamped, codes = 0, [], {}
-    archive.parent.mkdir(parents=True, exist_ok=True)
-    with tarfile.open(archive, "w:xz") as tar:
-        for folder in run_folders(cache):
-            result = json.loads((folder / "result.json").read_text())
-            sim = result.setdefault("simulation", {})
-            if not sim.get("code"):
-                if stamp is None:
-                    unstamped.append(str(folder.relative_to(cache)))
-                    continue
-                sim["code"] = dict(stamp)
-                sim["code_source"] = f"stamped when packed: made from commit {code_commit} on this machine"
-            name = json.dumps(sim["code"], sort_keys=True)
-            codes[name] = codes.get(name, 0) + 1
-            rel = folder.relative_to(cache)
-            for name in KEPT:
-                src = folder / name
-                if not src.is_file():
-                    continue
-                data = (json.dumps(result, indent=1) + "\n").encode() if name == "result.json" else src.read_bytes()
-                info = tarfile.TarInfo(f"runs/{rel.as_posix()}/{name}")
-                info.size, info.mtime = len(data), 0  # mtime 0: the same runs give the same archive
-                tar.addfile(info, io.BytesIO(data))
-            packed += 1
-        manifest = {"runs": packed, "code": codes, "left_out_unrecorded_code": unstamped, "note": note}
-        data = (json.dumps(manifest, indent=1) + "\n").encode()
-        info = tarfile.TarInfo(MANIFEST)
-        info.size = len(data)
-        tar.addfile(info, io.BytesIO(data))
+    groups: dict[str, list] = {}
+    unstamped, codes = [], {}
+    for folder in run_folders(cache):
+        result = json.loads((folder / "result.json").read_text())
+        sim = result.setdefault("simulation", {})
+        if not sim.get("code"):
+            if code is None:
+                unstamped.append(str(folder.relative_to(cache)))
+                continue
+            sim["code"] = dict(code)
+            sim["code_source"] = f"stamped when packed: made from commit {code_commit} on this machine"
+        key = json.dumps(sim["code"], sort_keys=True)
+        codes[key] = codes.get(key, 0) + 1
+        groups.setdefault(_group(folder.relative_to(cache)), []).append((folder, result))
+    out.mkdir(parents=True, exist_ok=True)
+    for group, runs in sorted(groups.items()):
+        with tarfile.open(out / f"{group}.tar.xz", "w:xz") as tar:
+            for folder, result in runs:
+                rel = folder.relative_to(cache).as_posix()
+                for name in KEPT:
+                    if name == "result.json":
+                        _add(tar, f"{rel}/{name}", (json.dumps(result, indent=1) + "\n").encode())
+                    elif (folder / name).is_file():
+                        _add(tar, f"{rel}/{name}", _slim(name, folder / name))
+    manifest = {"runs": sum(len(r) for r in groups.values()), "archives": len(groups), "code": codes,
+                "left_out_unrecorded_code": unstamped, "note": note}
+    (out / MANIFEST).write_text(json.dumps(manifest, indent=1) + "\n")
     return manifest
 
 
-def unpack(archive: Path, cache: Path, *, log=print) -> dict:
-    """Add the archive's runs to cache: {'added', 'kept' (already there), 'other_code'}."""
+def unpack(archives: Path, cache: Path, *, log=print) -> dict:
+    """Add the runs of every archive in folder `archives` to cache: {'added', 'kept' (already
+    there), 'other_code'}."""
     from demcal.sim.yade_runner import code_identity
-    archive, cache = Path(archive), Path(cache)
-    if not archive.is_file():
-        raise UserError(f"{archive}: no such run archive (made by `demcal cache pack`)")
+    archives, cache = Path(archives), Path(cache)
+    if not (archives / MANIFEST).is_file():
+        raise UserError(f"{archives}: not a run archive folder of `demcal cache pack` (no {MANIFEST})")
     now = code_identity()
     counts = {"added": 0, "kept": 0, "other_code": 0}
-    try:
-        tar = tarfile.open(archive, "r:xz")
-    except (tarfile.TarError, OSError) as exc:
-        raise UserError(f"{archive}: not a run archive of `demcal cache pack` ({exc})") from exc
-    with tar:
-        members = {m.name[len("runs/"):-len("/result.json")]: m for m in tar.getmembers()
-                   if m.isfile() and m.name.startswith("runs/") and m.name.endswith("/result.json")}
-        for rel, m in sorted(members.items()):
-            target = cache / rel
-            if (target / "result.json").is_file():
-                counts["kept"] += 1
-                continue
-            result = json.loads(tar.extractfile(m).read())
-            if (result.get("simulation") or {}).get("code") != now:
-                counts["other_code"] += 1
-                continue
-            for name in KEPT[1:]:
-                try:
-                    data = tar.extractfile(f"runs/{rel}/{name}").read()
-                except KeyError:
+    for path in sorted(archives.glob("*.tar.xz")):
+        try:
+            tar = tarfile.open(path, "r:xz")
+        except (tarfile.TarError, OSError) as exc:
+            raise UserError(f"{path}: not a run archive of `demcal cache pack` ({exc})") from exc
+        with tar:
+            results = {m.name[:-len("/result.json")]: m for m in tar.getmembers()
+                       if m.isfile() and m.name.endswith("/result.json") and "/yade/" not in m.name + "/"}
+            for rel, m in sorted(results.items()):
+                target = cache / rel
+                if (target / "result.json").is_file():
+                    counts["kept"] += 1
                     continue
-                (target / name).parent.mkdir(parents=True, exist_ok=True)
-                (target / name).write_bytes(data)
-            (target / "result.json").write_text(json.dumps(result, indent=1) + "\n")  # last: marks it finished
-            counts["added"] += 1
-    log(f"run archive {archive}: {counts['added']} run(s) added to {cache}, {counts['kept']} already there, "
+                result = json.loads(tar.extractfile(m).read())
+                if (result.get("simulation") or {}).get("code") != now:
+                    counts["other_code"] += 1
+                    continue
+                for name in KEPT[1:]:
+                    try:
+                        data = tar.extractfile(f"{rel}/{name}").read()
+                    except KeyError:
+                        continue
+                    (target / name).parent.mkdir(parents=True, exist_ok=True)
+                    (target / name).write_bytes(data)
+                (target / "result.json").write_text(json.dumps(result, indent=1) + "\n")  # last: marks it done
+                counts["added"] += 1
+    log(f"run archives {archives}: {counts['added']} run(s) added to {cache}, {counts['kept']} already there, "
         f"{counts['other_code']} made by other simulation code or math path (left out; here {now})")
     return counts
