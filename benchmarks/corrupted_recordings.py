@@ -15,12 +15,16 @@ same piles and mats) through two sets of instruments:
 Both are diagnosed blind with the twins benchmark's settings and run cache. The benchmark's own
 recordings (lab camera, 0.5 %, no offset) are the third column. The answers compared: the verdict,
 the named mechanism, the located segments, the refitted strength's interval. Prints a table and
-writes OUT/corrupted/table.md; never asserts.
+writes OUT/corrupted/table.md; never asserts. Like the twins benchmark it starts from the kept
+folder (twins, their runs, the packed cache) and adds its diagnoses and new runs to it
+(KEPT/corrupted/, KEPT/run_cache/); `--no-keep` runs from scratch. The test
+tests/diagnose/test_corrupted_recordings.py repeats these diagnoses from the kept runs.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -77,13 +81,18 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(tw.ROOT / "results" / "benchmarks" / "diagnosis_twins"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--keep", default=str(tw.KEPT), help="kept folder to start from and add to (the twins benchmark's)")
+    ap.add_argument("--no-keep", action="store_true")
     a = ap.parse_args(argv)
     out = Path(a.out)
+    kept = None if a.no_keep else Path(a.keep)
 
     def log(msg):
         sys.stderr.write(f"corrupted_recordings: {msg}\n")
         sys.stderr.flush()
 
+    if kept is not None:
+        tw.restore(kept, out, log)
     lines = ["| case | recordings | verdict | named | located | strength interval | flagged misfit before -> after |",
              "|---|---|---|---|---|---|---|"]
     same = []
@@ -93,7 +102,19 @@ def main(argv=None) -> int:
         if bench.is_file():
             answers["lab camera, 0.5 % (the benchmark's)"] = answer(json.loads(bench.read_text()))
         for variant in VARIANTS:
-            answers[variant] = answer(diagnose(remeasure(case, variant, out, log), out, a.jobs, a.seeds, log))
+            folder = remeasure(case, variant, out, log)
+            answers[variant] = answer(diagnose(folder, out, a.jobs, a.seeds, log))
+            if kept is not None:
+                dst = kept / "corrupted" / case / variant
+                (dst / "diagnosis").mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(folder / "recordings" / "recordings.yaml", dst / "recordings.yaml")
+                for name in tw.DIAGNOSIS_FILES:
+                    if (folder / "diagnosis" / name).is_file():
+                        shutil.copyfile(folder / "diagnosis" / name, dst / "diagnosis" / name)
+                if (folder / "times.json").is_file():
+                    shutil.copyfile(folder / "times.json", dst / "times.json")
+                from demcal.diagnose.run_archive import pack
+                pack(out / "cache", kept / tw.ARCHIVE, note="benchmarks/diagnosis_twins.py + corrupted_recordings.py")
         for name, ans in answers.items():
             iv = ans["interval"]
             lines.append(f"| {case} | {name} | {ans['verdict']} | {ans['named']} | {'; '.join(ans['located']) or '-'} | "
@@ -108,6 +129,9 @@ def main(argv=None) -> int:
     text = "\n".join(lines) + "\n\n" + "\n".join(f"- {s}" for s in same) + "\n"
     (out / "corrupted").mkdir(parents=True, exist_ok=True)
     (out / "corrupted" / "table.md").write_text(text)
+    if kept is not None:
+        (kept / "corrupted").mkdir(parents=True, exist_ok=True)
+        (kept / "corrupted" / "table.md").write_text(text)
     print(text)
     return 0
 

@@ -42,6 +42,9 @@ PROFILE = "tiny"
 KEPT = ROOT / "docs" / "measurements" / "diagnosis-twins"  # committed twins, diagnoses and packed run cache
 ARCHIVE = "run_cache"  # demcal cache pack's folder: one tar.xz per setting
 DIAGNOSIS_FILES = ("diagnosis.json", "summary.txt")
+# cases whose twin runs are kept too (packed, ~0.8 MB each): benchmarks/corrupted_recordings.py
+# measures these twins again through other instruments, which needs the runs, not the recordings
+TWIN_RUNS_KEPT = ("hold_relaxation-0.8", "capillary_bridges-0.8")
 
 # id -> (mechanism, strength, twin seed). Seeds pick disjoint blocks (demcal twin: 20000 + 100 N).
 CASES = {
@@ -97,6 +100,8 @@ def restore(kept: Path, out: Path, log) -> None:
         log(f"{case}: twin restored from {kept}")
     if (kept / ARCHIVE).is_dir():
         unpack(kept / ARCHIVE, out / "cache", log=log)
+    for folder in sorted((kept / "twin_runs").glob("*")):
+        unpack(folder, out / "truth" / f"{folder.name}_work", log=log)
 
 
 def keep(case: str, out: Path, kept: Path, code_commit: str | None, log) -> None:
@@ -113,6 +118,9 @@ def keep(case: str, out: Path, kept: Path, code_commit: str | None, log) -> None
         shutil.copyfile(src / "times.json", dst / "times.json")
     (kept / "truth").mkdir(parents=True, exist_ok=True)
     shutil.copyfile(out / "truth" / f"{case}.json", kept / "truth" / f"{case}.json")
+    if case in TWIN_RUNS_KEPT and (out / "truth" / f"{case}_work").is_dir():
+        pack(out / "truth" / f"{case}_work", kept / "twin_runs" / case, code_commit=code_commit, repo=ROOT,
+             note=f"demcal twin's runs of {case}")
     if (out / "cache").is_dir():
         m = pack(out / "cache", kept / ARCHIVE, code_commit=code_commit, repo=ROOT,
                  note="benchmarks/diagnosis_twins.py shared cache (tiny, config/config.yaml at the 2026-12-16 levels)")
