@@ -35,19 +35,16 @@ def test_same_code_reused_other_code_refused(tmp_path):
     assert simulate.cached(tmp_path / "absent", params) is False
 
 
-def test_fingerprint_follows_the_scripts(tmp_path, monkeypatch):
+def test_fingerprint_follows_the_scripts(tmp_path):
     """An edit anywhere under yade_scripts/ changes it; byte-identical copies give the same one."""
     copy = tmp_path / "yade_scripts"
     shutil.copytree(YADE_SCRIPTS, copy, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(yade_runner, "YADE_SCRIPTS", copy)
-    first = yade_runner.scripts_fingerprint()
-    assert first == yade_runner.scripts_fingerprint()
-    monkeypatch.setattr(yade_runner, "YADE_SCRIPTS", YADE_SCRIPTS)
+    first = yade_runner.scripts_fingerprint(copy)
+    assert first == yade_runner.scripts_fingerprint(copy)
     assert yade_runner.scripts_fingerprint() == first  # the path of the tree is not hashed, only its content
-    monkeypatch.setattr(yade_runner, "YADE_SCRIPTS", copy)
     module = copy / "demcal_yade" / "packing.py"
     module.write_text(module.read_text() + "\n# an edit\n")
-    assert yade_runner.scripts_fingerprint() != first
+    assert yade_runner.scripts_fingerprint(copy) != first
 
 
 def test_portable_math_masks_the_cpu_variants(monkeypatch):

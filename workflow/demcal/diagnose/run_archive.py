@@ -47,12 +47,7 @@ def commit_fingerprint(commit: str, repo: Path) -> str:
             raise UserError(f"--code-commit {commit}: git archive failed: {archive.stderr.decode().strip()}")
         with tarfile.open(fileobj=io.BytesIO(archive.stdout)) as t:
             t.extractall(tmp, filter="data")
-        old = yade_runner.YADE_SCRIPTS
-        try:
-            yade_runner.YADE_SCRIPTS = Path(tmp) / "yade_scripts"
-            return yade_runner.scripts_fingerprint()
-        finally:
-            yade_runner.YADE_SCRIPTS = old
+        return yade_runner.scripts_fingerprint(Path(tmp) / "yade_scripts")
 
 
 def stamp(cache: Path, code_commit: str, *, repo: Path | None = None) -> int:

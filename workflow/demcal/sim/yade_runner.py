@@ -36,15 +36,16 @@ def yade_pythonpath() -> str:
     raise UserError("YADE is not installed: run `make setup` (apt-get install -y yade)")
 
 
-def scripts_fingerprint() -> str:
+def scripts_fingerprint(root: Path | None = None) -> str:
     """Hash of every file under yade_scripts/ (path and content): the simulation code's version.
     A run's parameters do not say which code made it, and a change of the scene code can move the
     packing at the same seed (2026-12-21: piles of seed 101 at 32.3 deg before 5699602, 42.3 deg
     after, same parameters), so caches compare it too (code_identity; demcal.diagnose.simulate.cached). Not
     memoised: a long process (a benchmark) must see an edit made while it runs (a few ms per run)."""
+    root = YADE_SCRIPTS if root is None else Path(root)  # another tree: e.g. a commit's, unpacked
     h = hashlib.sha256()
-    for f in sorted(p for p in YADE_SCRIPTS.rglob("*.py") if "__pycache__" not in p.parts):
-        h.update(f.relative_to(YADE_SCRIPTS).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
+    for f in sorted(p for p in root.rglob("*.py") if "__pycache__" not in p.parts):
+        h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()[:12]
 
 
