@@ -81,7 +81,11 @@ def math_path() -> str:
         flags = next((ln.split(":", 1)[1].split() for ln in open("/proc/cpuinfo") if ln.startswith("flags")), [])
     except OSError:
         flags = []
-    return "x86-64 " + ("fma+avx2" if {"fma", "avx2"} <= set(flags) else "no fma/avx2")
+    # glibc's libm picks, in this order: FMA+AVX2, FMA4, AVX (sin, cos, tan, atan), else SSE2
+    # (sysdeps/x86_64/fpu/multiarch/ifunc-fma.h, ifunc-fma4.h, ifunc-avx-fma4.h)
+    have = set(flags)
+    level = "fma+avx2" if {"fma", "avx2"} <= have else "fma4" if "fma4" in have else "avx" if "avx" in have else "sse2"
+    return "x86-64 " + level
 
 
 def code_identity() -> dict:
