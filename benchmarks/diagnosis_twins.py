@@ -132,24 +132,46 @@ def run_case(case: str, out: Path, jobs: int, seeds: int, log) -> dict:
     folder, truth = out / "cases" / case, out / "truth" / f"{case}.json"
     rec, diag = folder / "recordings", folder / "diagnosis"
     times = json.loads((folder / "times.json").read_text()) if (folder / "times.json").is_file() else {}
+    failed = folder / "failed.json"
+    if failed.is_file():
+        failed.unlink()  # tried again
     if not truth.is_file():
         argv = ["twin", "--config", str(CONFIG), "--profile", PROFILE, "--mechanism", mech, "--seed", str(seed),
                 "--levels", str(LEVELS), "--out", str(rec), "--truth", str(truth), "--jobs", str(jobs)]
         if mech != "none":
             argv += ["--strength", str(strength)]
-        times["twin_wall_s"], times["twin_cpu_s"] = _timed(argv, log)
+        try:
+            times["twin_wall_s"], times["twin_cpu_s"] = _timed(argv, log)
+        except SystemExit as exc:  # one case failing does not stop the others: the table says it
+            return _failed(folder, "twin", str(exc), log)
     if not (diag / "diagnosis.json").is_file():
-        times["diagnosis_wall_s"], times["diagnosis_cpu_s"] = _timed(
-            ["diagnose", "--recordings", str(rec), "--out", str(diag), "--config", str(CONFIG), "--profile", PROFILE,
-             "--levels", str(LEVELS), "--seeds", str(seeds), "--cache", str(out / "cache"), "--jobs", str(jobs)], log)
+        try:
+            times["diagnosis_wall_s"], times["diagnosis_cpu_s"] = _timed(
+                ["diagnose", "--recordings", str(rec), "--out", str(diag), "--config", str(CONFIG), "--profile",
+                 PROFILE, "--levels", str(LEVELS), "--seeds", str(seeds), "--cache", str(out / "cache"), "--jobs",
+                 str(jobs)], log)
+        except SystemExit as exc:
+            return _failed(folder, "diagnosis", str(exc), log)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "times.json").write_text(json.dumps(times, indent=1))
     return row(case, out)
 
 
+def _failed(folder: Path, stage: str, error: str, log) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "failed.json").write_text(json.dumps({"stage": stage, "error": error}, indent=1))
+    log(f"{folder.name}: the {stage} failed ({error}); its log is above; going on with the next case")
+
+
 def row(case: str, out: Path) -> dict | None:
     folder = out / "cases" / case
     path = folder / "diagnosis" / "diagnosis.json"
+    if (folder / "failed.json").is_file() and not path.is_file():
+        f = json.loads((folder / "failed.json").read_text())
+        mech, strength, _ = CASES[case]
+        return {**dict.fromkeys(COLUMNS), "case": case, "strength": strength, "correct": False, "located": "-",
+                "true": mech + (" (outside the library)" if case.startswith("outside") else ""),
+                "verdict": f"failed: {f['stage']}"}
     if not path.is_file():
         return None
     d = json.loads(path.read_text())
@@ -179,6 +201,7 @@ def totals(rows: list[dict]) -> list[str]:
     outside = [r for r in rows if "outside" in r["true"]]
     named_ok = [r for r in inlib if r["correct"]]
     halved = [r for r in named_ok if r["reduction"] is not None and r["reduction"] >= 0.5]
+    failed = [r["case"] for r in rows if str(r["verdict"]).startswith("failed")]
     cpu = [r["diagnosis_cpu_s"] for r in rows if r["diagnosis_cpu_s"] is not None]
     return [
         f"identification: {len(named_ok)} of {len(inlib)} concealed in-library cases named right",
@@ -187,6 +210,7 @@ def totals(rows: list[dict]) -> list[str]:
         f"flagged misfit at least halved after the refit: {len(halved)} of {len(named_ok)} correctly named cases",
         "CPU seconds per diagnosis (YADE children, this process' own time not counted): "
         + (f"median {sorted(cpu)[len(cpu) // 2]:.0f}, range {min(cpu):.0f}-{max(cpu):.0f} over {len(cpu)}" if cpu else "-"),
+        "failed (counted as wrong): " + (", ".join(failed) or "none"),
     ]
 
 
@@ -231,7 +255,7 @@ def main(argv=None) -> int:
     if not a.table_only:
         for case in a.cases or CASES:
             run_case(case, out, a.jobs, a.seeds, log)
-            if kept is not None:
+            if kept is not None and (out / "truth" / f"{case}.json").is_file():
                 keep(case, out, kept, a.code_commit, log)
             print(write_table([r for c in CASES if (r := row(c, out))], out), flush=True)
     text = write_table([r for c in CASES if (r := row(c, out))], out)

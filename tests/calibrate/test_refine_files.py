@@ -65,3 +65,57 @@ def test_summary_of_a_calibrated_refinement():
     assert abs(v["mean_deg"] - 37.36) + (v["ci95_deg"][1] - v["mean_deg"]) <= 2.0
     assert s["parameters"]["X9"] == {"value": 0.51, "unit": "J/m2", "parameter": "surface_energy", "pair": "RRS-RRS"}
     assert list(table["inside"]) == [False, True]
+
+
+def test_summary_of_a_pooled_line_calibration_reports_the_line_interval():
+    rows = [{"round": 0, "position": 0.0, "point": "sp0_000000", "seeds": 8, "angles": [30.0, 31.0, 29.0, 32.0] * 2,
+             "X6": 0.04, "X9": 0.39, "X10": 0.46},
+            {"round": 1, "position": 0.45, "point": "sp0_450000", "seeds": 5,
+             "angles": [36.0, 39.5, 35.8, 38.9, 37.2], "X6": 0.04, "X9": 0.51, "X10": 0.51}]
+    final = {"action": "calibrated", "reason": "the line", "rule": "pooled_line",
+             "interval": {"mean_deg": 37.3, "half_width_deg": 1.1, "runs": 13, "settings": 2}}
+    s, _ = calibration_summary(final, rows, FACTORS, 37.36, 2.0, n_runs=40, run_seconds=1.0, profile="tiny",
+                               refine_runs=13)
+    v = s["verified"]
+    assert v["ci95_deg"] == [37.3 - 1.1, 37.3 + 1.1] and "13 refine runs at 2 settings" in v["from"]
+    assert v["own_seeds"]["n_seeds"] == 5 and v["n_seeds"] == 5  # the final setting's own runs, beside it
+
+
+@pytest.mark.parametrize("rule", ["one_setting", "pooled_line"])
+def test_the_refine_stage_file_loop_with_either_rule(tmp_path, monkeypatch, rule):
+    """refine_decide's loop on disk (decisions/<k>.json, runs/<seed>/result.json) with synthetic
+    angles: it stops calibrated, every decision is the one the rule takes again on the files before
+    it (what a resumed workflow relies on), and the pooled rule's rounds never reuse a seed."""
+    import json
+    from pathlib import Path
+    from demcal.calibrate.line import round_run_files
+    from demcal.calibrate.refine_round import next_decision
+    monkeypatch.chdir(tmp_path)
+    line = {"start": [0.0, 0.0], "direction": [1.0, 0.0], "model_slope": 8.0, "factors": ["X9", "X10"]}
+    settings = {"tolerance_deg": 2.0, "max_runs": 300, "first_seeds": 8, "max_seeds": 250, "rule": rule}
+    seeds = [5000 + i for i in range(1, 301)]
+    rng = np.random.default_rng(4)
+    paths, used = [], []
+    for k in range(40):
+        d = next_decision(line, settings, 37.36, seeds, "angle_deg", paths)
+        p = tmp_path / f"decisions/{k}.json"
+        p.parent.mkdir(exist_ok=True)
+        p.write_text(json.dumps(d))
+        if d["action"] != "simulate":
+            break
+        for f in round_run_files(d, seeds):
+            f = tmp_path / f
+            if not f.exists():  # a finished run is never made again
+                f.parent.mkdir(parents=True, exist_ok=True)
+                f.write_text(json.dumps({"angle_deg": 30.0 + 10.0 * d["position"] + rng.normal(0, 4.5)}))
+                used.append(f)
+        paths.append(p)
+    assert d["action"] == "calibrated", d["reason"]
+    assert d["rule"] == rule and d["runs_used"] == len(used)
+    for k in range(len(paths)):  # resumed: the same decisions from the same files
+        again = next_decision(line, settings, 37.36, seeds, "angle_deg", paths[:k])
+        assert again == json.loads(paths[k].read_text())
+    if rule == "pooled_line":
+        runs = [f for q in paths for f in round_run_files(json.loads(q.read_text()), seeds)]
+        assert len({Path(f).parent.name for f in runs}) == len(runs)  # no seed twice
+        assert d["interval"]["settings"] >= 2

@@ -23,22 +23,25 @@ def gradient(x):
 
 
 class Simulator:
-    """Angles of seeds 1..n at a setting: truth + packing effect of the seed + own scatter; a
-    setting asked again gets its earlier angles back (the finished runs) plus new seeds."""
+    """Angles of seeds first+1 .. first+n of one list at a setting: truth + packing effect of the seed
+    (the same at every setting: the common random number) + own scatter; a (setting, seed) asked
+    again gets its earlier angle back (the finished run)."""
 
-    def __init__(self, rng, sd_packing=4.0, sd_run=2.0, n_seeds=200, fn=truth):
+    def __init__(self, rng, sd_packing=4.0, sd_run=2.0, n_seeds=400, fn=truth):
         self.rng, self.fn, self.sd_run = rng, fn, sd_run
         self.packing = rng.normal(0.0, sd_packing, n_seeds)
-        self.done: dict[tuple, list[float]] = {}
+        self.done: dict[tuple, float] = {}
         self.calls = 0
 
-    def __call__(self, x, n):
+    def __call__(self, x, n, first=0):
         key = tuple(np.round(x, 12))
-        have = self.done.setdefault(key, [])
-        for i in range(len(have), n):
-            have.append(self.fn(x) + self.packing[i] + self.rng.normal(0.0, self.sd_run))
-            self.calls += 1
-        return have[:n]
+        out = []
+        for i in range(first, first + n):
+            if (key, i) not in self.done:
+                self.done[(key, i)] = self.fn(x) + self.packing[i] + self.rng.normal(0.0, self.sd_run)
+                self.calls += 1
+            out.append(self.done[(key, i)])
+        return out
 
 
 def biased_model_rule(rng, tolerance=2.0, max_runs=250, target=TARGET):

@@ -66,7 +66,7 @@ def test_the_hand_over_point_verifies_in_the_refine_stage():
                           model_slope=line["model_slope"], target=TARGET, tolerance=5.0, max_runs=100)
     done: dict[tuple, list[float]] = {}
 
-    def simulate(x, n):
+    def simulate(x, n, first=0):
         have = done.setdefault(tuple(np.round(x, 12)), [])
         while len(have) < n:
             have.append(float(angle(x)[0] + rng.normal(0.0, NOISE_SD)))

@@ -9,7 +9,9 @@ from demcal.calibrate.line import round_run_files
 
 REFINE = CALIBRATION_DECISIONS
 REFINE_ON = bool(REFINE["refine"])
-REFINE_SEEDS = [int(REFINE["seed_base"]) + i for i in range(1, int(REFINE["max_seeds"]) + 1)]
+# one seed list: the one-setting rule restarts it every round (max_seeds at one setting), the
+# pooled-line rule walks down it (max_runs in all)
+REFINE_SEEDS = [int(REFINE["seed_base"]) + i for i in range(1, max(int(REFINE["max_seeds"]), int(REFINE["max_runs"])) + 1)]
 REFINE_TARGETS = ["results/calibrated/calibration.json", "results/calibrated/rounds.png"] if REFINE_ON else []
 MAX_ROUNDS = 200
 

@@ -488,6 +488,14 @@ properties:
       first_seeds: {type: integer, minimum: 2, default: 8, description: seeds of a searching round}
       max_seeds: {type: integer, minimum: 2, default: 60, description: seeds of one setting at most}
       seed_base: {$ref: "#/$defs/seed", default: 5000, description: "the refine seeds are seed_base + 1, + 2, ..."}
+      rule:
+        description: >-
+          how a round's interval is formed (docs/calibration.md): `one_setting`, from the last round's
+          own seeds (every round starts the seed list again: common random numbers); `pooled_line`,
+          from a line through every refine run, read at the last round's setting (every round takes
+          the next seeds of the list; about half the runs on a synthetic truth, fewer failures)
+        enum: [one_setting, pooled_line]
+        default: one_setting
       method:
         description: >-
           how the setting handed to the refine stage is found: `pb_bbd`, the paper's Plackett-Burman

@@ -61,5 +61,11 @@ def position_of(pid: str) -> float:
 
 
 def round_run_files(decision: dict, seeds: list[int]) -> list[str]:
-    """The result.json files of the round a decision asked for: its point, the first n seeds."""
-    return [f"results/refine/points/{decision['point']}/runs/{s}/result.json" for s in seeds[: decision["n_seeds"]]]
+    """The result.json files of the round a decision asked for: its point, n seeds of the list from
+    its seed_offset (0: the first n, the one-setting rule; the pooled-line rule's rounds take the next)."""
+    first = int(decision.get("seed_offset", 0))
+    chosen = seeds[first: first + decision["n_seeds"]]
+    if len(chosen) < decision["n_seeds"]:
+        raise ValueError(f"refine round {decision.get('round')}: seeds {first + 1}-{first + decision['n_seeds']} "
+                         f"asked, the list has {len(seeds)} (calibration.max_runs / max_seeds)")
+    return [f"results/refine/points/{decision['point']}/runs/{s}/result.json" for s in chosen]

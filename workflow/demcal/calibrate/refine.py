@@ -73,6 +73,11 @@ class Decision:
     position: float | None = None    # where to simulate (simulate), or the verified setting
     n_seeds: int = 0                 # seeds of that round in total (simulate): the first n of the list
     reason: str = ""                 # plain words: why this decision
+    seed_offset: int = 0             # the round's seeds are seeds[seed_offset : seed_offset + n_seeds]
+                                     # (0 here: every round starts the list again; the pooled-line
+                                     # rule's rounds take the next seeds)
+    interval: tuple | None = None    # calibrated: (mean, 95 % half-width, runs, settings) that verified it
+                                     # (None here: the last round's own seeds)
 
 
 @dataclass
@@ -276,13 +281,14 @@ class RefinementRule:
 
 
 def run_refinement(rule: RefinementRule, simulate, max_rounds: int = 50) -> tuple[Decision, list[Round]]:
-    """Drive the rule with `simulate(setting, n_seeds) -> angles of the first n seeds` (a round at a
-    setting already simulated gets the earlier angles back plus the new seeds)."""
+    """Drive the rule with `simulate(setting, n_seeds, first) -> angles of seeds first .. first+n-1`
+    of one seed list (a round at a setting already simulated gets the earlier angles back plus the
+    new seeds); `first` is the decision's seed_offset (always 0 for this rule)."""
     rounds: list[Round] = []
     for _ in range(max_rounds):
         dec = rule.decide(rounds)
         if dec.action != SIMULATE:
             return dec, rounds
         x = rule.setting(dec.position)
-        rounds.append(Round(dec.position, list(simulate(x, dec.n_seeds)), list(map(float, x))))
+        rounds.append(Round(dec.position, list(simulate(x, dec.n_seeds, dec.seed_offset)), list(map(float, x))))
     return Decision(NOT_CALIBRATED, rounds[-1].position, rounds[-1].n, f"{REASON_BUDGET}: {max_rounds} rounds"), rounds

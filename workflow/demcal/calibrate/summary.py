@@ -20,6 +20,23 @@ def _interval(angles):
     return mean, hw
 
 
+def _answer(final: dict, last, target: float) -> dict:
+    """The interval that decided: the last round's own seeds, or (pooled-line rule, calibrated) the
+    line through every refine run read at the last round's setting; the round's own mean beside it."""
+    own = {"mean_deg": float(last["mean_deg"]), "ci95_deg": [float(last["ci95_low_deg"]), float(last["ci95_high_deg"])],
+           "n_seeds": int(last["seeds"])}
+    iv = final.get("interval")
+    if final["action"] == CALIBRATED and iv and iv.get("settings", 1) > 1:
+        m, hw = float(iv["mean_deg"]), float(iv["half_width_deg"])
+        out = {"mean_deg": m, "ci95_deg": [m - hw, m + hw], "n_seeds": int(last["seeds"]),
+               "from": f"a line through {int(iv['runs'])} refine runs at {int(iv['settings'])} settings "
+                       "(calibration.rule: pooled_line), read at the final setting", "own_seeds": own}
+    else:
+        out = own
+    out["relative_error_percent"] = 100 * abs(out["mean_deg"] - target) / target
+    return out
+
+
 def calibration_summary(final: dict, rows: list[dict], factors: pd.DataFrame, target: float, tolerance: float,
                         n_runs: int, run_seconds: float, profile: str, refine_runs: int) -> tuple[dict, pd.DataFrame]:
     """(calibration.json, rounds table). `final` is the stopping decision; `rows` one per round with
@@ -43,9 +60,7 @@ def calibration_summary(final: dict, rows: list[dict], factors: pd.DataFrame, ta
                            "pair": f.loc[n, "pair"]} for n in levels},
         "target_deg": target,
         "tolerance_deg": tolerance,
-        ("verified" if status == "calibrated" else "last_round"): None if last is None else {
-            "mean_deg": float(last["mean_deg"]), "ci95_deg": [float(last["ci95_low_deg"]), float(last["ci95_high_deg"])],
-            "n_seeds": int(last["seeds"]), "relative_error_percent": 100 * abs(float(last["mean_deg"]) - target) / target},
+        ("verified" if status == "calibrated" else "last_round"): None if last is None else _answer(final, last, target),
         "rounds": int(len(table)),
         "refine_runs": int(refine_runs),
         "dem_runs": int(n_runs),

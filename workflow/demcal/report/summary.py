@@ -114,8 +114,8 @@ def calibration_sentence(c: dict | None) -> str:
     if not c:
         return ""
     r = c.get("verified") or c.get("last_round") or {}
-    got = (f"{r['mean_deg']:.2f} deg, 95 % interval [{r['ci95_deg'][0]:.2f}, {r['ci95_deg'][1]:.2f}] over "
-           f"{r['n_seeds']} seeds" if r else "no round")
+    got = (f"{r['mean_deg']:.2f} deg, 95 % interval [{r['ci95_deg'][0]:.2f}, {r['ci95_deg'][1]:.2f}] "
+           + (f"from {r['from']}" if r.get("from") else f"over {r['n_seeds']} seeds") if r else "no round")
     return (f"Calibration status: {c['status'].upper()} at target {c['target_deg']:g} +- {c['tolerance_deg']:g} deg "
             f"({'verified' if c['status'] == 'calibrated' else 'last round'}: {got}; {c['rounds']} rounds, "
             f"{c['dem_runs']} DEM runs, {c['run_seconds']:.0f} s of runs; paper: {c['paper']['verified_deg']} deg, "
@@ -153,7 +153,7 @@ def _calibration_rows(add, cal, paper, popt):
     if r:
         add("calibrated mean (deg) [95 % interval]",
             f"{r['mean_deg']:.2f} [{r['ci95_deg'][0]:.2f}, {r['ci95_deg'][1]:.2f}]",
-            pver.get("simulated_repose_mean_deg", ""), f"{r['n_seeds']} seeds at the final setting")
+            pver.get("simulated_repose_mean_deg", ""), r.get("from") or f"{r['n_seeds']} seeds at the final setting")
         add("calibrated relative error (%)", round(r["relative_error_percent"], 2),
             pver.get("repose_relative_error_percent", ""))
     for k, v in cal["parameters"].items():

@@ -23,8 +23,11 @@ def add_arguments(p):
     add_run_selection(p)
 
 
-def measure_pile(particles_csv: Path, out_png: Path) -> dict:
-    """Geometric angle (azimuthal planes) and image angle (rendered front views) of a pile."""
+def measure_pile(particles_csv: Path, out_png: Path, *, image_required: bool = True) -> dict:
+    """Geometric angle (azimuthal planes) and image angle (rendered front views) of a pile.
+    With image_required False a pile whose front views cannot be measured (material lifted with
+    the cylinder wall stands as a shell: no descending flank) keeps its geometric angle and gets
+    image angles of None with the reason; the study's measure decides which one must exist."""
     from demcal.imaging.pile_image import annotate, write_png
     from demcal.imaging.render import measure_front_views
     from demcal.measure.particles import load_particles
@@ -39,7 +42,19 @@ def measure_pile(particles_csv: Path, out_png: Path) -> dict:
     except UserError as exc:  # a diagnostic only: it may fail where the outline does not
         section_angle, section_detail = None, {"error": str(exc)}
     pixel = float(df["radius"].median()) / 5.0
-    views, images = measure_front_views(df, pixel_size_m=pixel, azimuths_deg=DEFAULT_VIEWS)
+    try:
+        views, images = measure_front_views(df, pixel_size_m=pixel, azimuths_deg=DEFAULT_VIEWS)
+    except UserError as exc:
+        if image_required:
+            raise
+        from demcal.imaging.render import render_front_view
+        write_png(out_png, render_front_view(df, pixel_size_m=pixel, azimuth_deg=0.0))
+        image = {k: None for k in ("angle_image_deg", "angle_image_left_deg", "angle_image_right_deg",
+                                   "angle_image_spread_deg")}
+        return {"angle_deg": geo.angle_deg, "angle_left_deg": geo.angle_left_deg,
+                "angle_right_deg": geo.angle_right_deg, "angle_spread_deg": geo.spread_deg,
+                "angle_section_deg": section_angle, **image, "geometric": geo.to_dict(), "section": section_detail,
+                "image": {"error": str(exc)}}
     write_png(out_png, annotate(images[0], views.views[0]))
     return {
         "angle_deg": geo.angle_deg,
@@ -66,7 +81,9 @@ def run_repose(cfg: dict, profile: str, seed: int, levels: dict, out: Path) -> d
     params = repose_params(cfg, profile, seed, levels)
     t0 = time.time()
     sim = run_script("repose.py", params, out / "yade")
-    angles = measure_pile(out / "yade" / "particles.csv", out / "pile.png")
+    # only the study's own measure must exist: the other one is a diagnostic
+    angles = measure_pile(out / "yade" / "particles.csv", out / "pile.png",
+                          image_required=cfg.get("study", {}).get("measure", "angle_deg") == "angle_image_deg")
     result = {
         **{k: v for k, v in angles.items() if k not in ("geometric", "section", "image")},
         "n_particles": sim["n_particles"],
@@ -89,7 +106,8 @@ def run(args) -> int:
     res = simulate_selected(args, "repose", run_repose)
     if res is None:
         return 3
-    print(f"angle {res['angle_deg']:.2f} deg (image {res['angle_image_deg']:.2f}; left "
+    image = f"{res['angle_image_deg']:.2f}" if res["angle_image_deg"] is not None else "not measured"
+    print(f"angle {res['angle_deg']:.2f} deg (image {image}; left "
           f"{res['angle_left_deg']:.2f}, right {res['angle_right_deg']:.2f}), "
           f"{res['n_particles']} particles, {res['wall_time_s']:.1f} s")
     return 0

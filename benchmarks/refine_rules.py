@@ -1,0 +1,69 @@
+"""The two refinement rules side by side on a synthetic truth with the measured noise (no YADE):
+`one_setting` (the interval of the last round's own seeds) and `pooled_line` (the interval of a
+line through every refine run). Prints, per noise level: draws calibrated with the true angle within
+tolerance, calibrated with it outside (a false verification), and the DEM runs spent.
+
+    .venv/bin/python benchmarks/refine_rules.py [--draws 200] [--seed-base 5000] [--budget 250]
+
+The truth, the model hand-over and the simulator are those of tests/calibrate/test_refine_rule.py
+(a smooth function of 3 coded factors; an optimum ~10 deg short, a direction up to ~35 deg off, a
+slope off by 0.5-2x). Two noise kinds: `shared` (a packing effect of sd 0.89 x total shared by
+every setting of one seed, plus a run's own scatter: common random numbers help the one-setting
+rule) and `independent` (every run its own draw: a pile's pour decorrelates the packing,
+docs/mechanisms.md). Target 37.36 deg, tolerance 2 deg.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT / "workflow"), str(ROOT / "tests" / "calibrate")]
+
+from demcal.calibrate.refine import CALIBRATED, run_refinement  # noqa: E402
+from demcal.calibrate.refine_pooled import RULES  # noqa: E402
+from test_refine_rule import TARGET, Simulator, biased_model_rule, truth  # noqa: E402
+
+
+def study(rule_name: str, noise: str, sd: float, draws: int, seed_base: int, budget: int, tol: float = 2.0):
+    hits = wrong = 0
+    runs = []
+    for d in range(draws):
+        rng = np.random.default_rng(seed_base + d)
+        base = biased_model_rule(rng, tolerance=tol, max_runs=budget)
+        rule = RULES[rule_name](start=base.start, direction=base.direction, model_slope=base.model_slope,
+                                target=TARGET, tolerance=tol, max_runs=budget, max_seeds=budget)
+        share = 0.89 if noise == "shared" else 0.0  # 4 of 4.5 deg, as the test's simulator
+        sim = Simulator(rng, sd_packing=share * sd, sd_run=float(np.sqrt(1 - share ** 2)) * sd, n_seeds=budget + 1)
+        dec, rounds = run_refinement(rule, sim, max_rounds=200)
+        ok = dec.action == CALIBRATED
+        err = abs(truth(rule.setting(dec.position)) - TARGET)
+        hits += ok and err <= tol
+        wrong += ok and err > tol
+        runs.append(sim.calls)
+    r = np.asarray(runs)
+    return hits, wrong, float(np.median(r)), float(np.quantile(r, 0.05)), float(np.quantile(r, 0.95))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--draws", type=int, default=200)
+    ap.add_argument("--seed-base", type=int, default=5000)
+    ap.add_argument("--budget", type=int, default=250)
+    a = ap.parse_args(argv)
+    print(f"draws {a.seed_base}-{a.seed_base + a.draws - 1}, budget {a.budget} runs, target {TARGET} +- 2 deg\n")
+    print("| noise | sd (deg) | rule | calibrated, true angle inside | calibrated, outside | runs median | runs 5-95 % |")
+    print("|---|---|---|---|---|---|---|")
+    for noise in ("shared", "independent"):
+        for sd in (4.5, 6.5, 9.2):
+            for name in RULES:
+                h, w, m, lo, hi = study(name, noise, sd, a.draws, a.seed_base, a.budget)
+                print(f"| {noise} | {sd} | {name} | {h} of {a.draws} | {w} | {m:.0f} | {lo:.0f}-{hi:.0f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
