@@ -109,3 +109,28 @@ def test_pure_noise_is_flagged_within_the_nominal_level(make, segments, n_draws)
     lo, hi = stats.binom.ppf([0.0001, 0.9999], n, 0.05)
     assert rej <= hi, (rej, n)
     assert rej >= 0.4 * lo, (rej, n)
+
+
+def test_a_near_call_is_named_with_the_replicates_that_would_decide_it():
+    """The capillary_bridges-0.8 twin (2026-12-21): the hold decay 9.3 standard errors off, but on
+    2.5 Welch df from 3 + 3 values, so not flagged among 25 tests. The summary names it, says it is
+    not a located mismatch, and how many replicates a side would resolve a difference that size."""
+    from demcal.diagnose.locate import nearest_call, replicates_to_resolve
+    sim = np.array([-0.0072, -0.0062, -0.0080])
+    rec = np.array([0.0044, 0.0020, 0.0069])
+    segs = [scalar_segment("compression", "force decay during the hold", "fraction lost", "1", sim,
+                           Measured(float(rec.mean()), 3, float(rec.std(ddof=1)), tuple(rec)))]
+    rng = np.random.default_rng(1)
+    for i in range(24):  # 24 other segments that agree
+        segs.append(scalar_segment("pile", f"s{i}", "x", "m", rng.normal(0, 1, 3),
+                                   Measured(0.0, 3, 1.0, tuple(rng.normal(0, 1, 3)))))
+    rows = locate(segs)
+    assert not any(r["flagged"] for r in rows)
+    near = nearest_call(rows)
+    assert near and "force decay during the hold" in near and "not a located mismatch" in near
+    row = next(r for r in rows if r["segment"] == "force decay during the hold")
+    n = replicates_to_resolve(row, 25, 0.05)
+    assert n is not None and 3 < n <= 6, n
+    assert near in summary(rows)
+    # nothing near: no sentence
+    assert nearest_call([r for r in rows if r["segment"] != "force decay during the hold"]) is None

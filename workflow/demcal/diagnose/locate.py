@@ -40,7 +40,8 @@ def _rows(seg: Segment) -> list[dict]:
     direction = seg.up if res.difference > 0 else seg.down if res.difference < 0 else "equal"
     rows = [{**base, "test_kind": RESIDUAL, "statistic": res.statistic, "p_value": res.p_value, "df": res.df,
              "difference": res.difference, "se": res.se, "sim_mean": float(sim.mean()),
-             "rec_mean": float(rec.mean()), "direction": direction, "noise": res.noise}]
+             "rec_mean": float(rec.mean()), "direction": direction, "noise": res.noise,
+             "sd_sim": float(sim.std(ddof=1)), "sd_rec": float(rec.std(ddof=1)) if rec.size > 1 else None}]
     if seg.sim_curve is not None and seg.rec_curve is not None and seg.sim_curve.shape[1] >= MIN_RUN_POINTS:
         rr = thinned_runs_test(seg.sim_curve, seg.rec_curve)
         rows.append({**base, "test_kind": RUNS, "statistic": float(rr.runs), "p_value": rr.p_value,
@@ -84,11 +85,52 @@ def sentence(row: dict) -> str:
             f"{row['noise']}).")
 
 
+def replicates_to_resolve(row: dict, n_tests: int, alpha: float, most: int = 30) -> int | None:
+    """Replicates per side (recorded and simulated alike) at which this row's difference, with its
+    spreads as measured, would survive the correction as the family's smallest p (Holm: p x n_tests);
+    None when the recorded spread is unknown or it needs more than `most`."""
+    from scipy import stats
+    if row.get("test_kind") != RESIDUAL or row.get("sd_rec") is None or not math.isfinite(row.get("difference", math.nan)):
+        return None
+    d, vs, vr = abs(row["difference"]), row["sd_sim"] ** 2, row["sd_rec"] ** 2
+    for n in range(max(row["n_sim"], row["n_rec"]) + 1, most + 1):
+        a, b = vs / n, vr / n
+        if a + b <= 0:
+            return n
+        df = (a + b) ** 2 / (a ** 2 / (n - 1) + b ** 2 / (n - 1))
+        if 2.0 * stats.t.sf(d / math.sqrt(a + b), df) * n_tests < alpha:
+            return n
+    return None
+
+
+def nearest_call(rows: list[dict], alpha: float = 0.05) -> str | None:
+    """When nothing is flagged: the row nearest to it, if its own p is below alpha, and the
+    replicates that would resolve a difference of its size (a recording plan, not evidence)."""
+    cands = [r for r in rows if r.get("test_kind") == RESIDUAL and math.isfinite(r.get("p_value", math.nan))
+             and r["p_value"] < alpha]
+    if not cands:
+        return None
+    r = min(cands, key=lambda x: x["p_value"])
+    k = int(sum(math.isfinite(x.get("p_value", math.nan)) for x in rows))
+    n = replicates_to_resolve(r, k, alpha)
+    plan = (f"with its means and spreads as they are, {n} recorded replicates and {n} simulated seeds would put it "
+            f"beyond the noise" if n else "more than 30 replicates a side would be needed to resolve it")
+    return (f"Nearest to the noise: {r['test']}, {r['segment']} ({r['words']}): recorded "
+            f"{_fmt(r['rec_mean'], r['unit'])} vs simulated {_fmt(r['sim_mean'], r['unit'])}, "
+            f"{abs(r['statistic']):.1f} standard errors on {r.get('df', math.nan):.1f} degrees of freedom "
+            f"(p = {r['p_value']:.2g}; {r['p_adjusted']:.2g} after the correction for {k} tests); {plan}. "
+            "This is not a located mismatch: these recordings cannot tell it from noise.")
+
+
 def summary(rows: list[dict]) -> list[str]:
-    """A sentence per flagged row; one sentence saying so when nothing exceeds the noise."""
+    """A sentence per flagged row; one sentence saying so when nothing exceeds the noise (and the
+    nearest call, with the replicates that would decide it)."""
     out = [sentence(r) for r in rows if r["flagged"]]
     if not out:
         tests = sorted({r["test"] for r in rows})
         out = [f"No segment of {', '.join(tests)} differs beyond the noise ({rows[0]['correction']})."] if rows else []
+        near = nearest_call(rows)
+        if near:
+            out.append(near)
     notes = sorted({r["noise"] for r in rows if r.get("noise", "").startswith("seed noise only")})
     return out + [f"Note: {n}." for n in notes]
