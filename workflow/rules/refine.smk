@@ -11,7 +11,8 @@ REFINE = CALIBRATION_DECISIONS
 REFINE_ON = bool(REFINE["refine"])
 # one seed list: the one-setting rule restarts it every round (max_seeds at one setting), the
 # pooled-line rule walks down it (max_runs in all)
-REFINE_SEEDS = [int(REFINE["seed_base"]) + i for i in range(1, max(int(REFINE["max_seeds"]), int(REFINE["max_runs"])) + 1)]
+_N_SEEDS = int(REFINE["max_runs"] if REFINE["rule"] == "pooled_line" else REFINE["max_seeds"])
+REFINE_SEEDS = [int(REFINE["seed_base"]) + i for i in range(1, max(_N_SEEDS, int(REFINE["max_seeds"])) + 1)]
 REFINE_TARGETS = ["results/calibrated/calibration.json", "results/calibrated/rounds.png"] if REFINE_ON else []
 MAX_ROUNDS = 200
 
