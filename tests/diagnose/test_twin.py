@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -242,3 +243,27 @@ def test_out_of_library_wall_adhesion_raises_only_the_wall_pairs_surface_energy(
     for p in pairs:
         assert set(pairs[p]) == {"surface_energy"}
         assert pairs[p]["surface_energy"] == pytest.approx(cfg["contact"]["pairs"][p]["surface_energy"] + 0.8)
+
+
+def test_a_pile_the_camera_cannot_measure_is_repeated_with_the_next_seed(tmp_path):
+    """As the wall-adhesion twin (2026-12-21): one recorded pile stands as a shell with no
+    descending flank. It is repeated with the next seed (a lab repeats a failed test); the
+    recordings get 5 measurable photos and a note, the truth says which pile was repeated."""
+    o = options(tmp_path, mechanism="none", strength=0.0)
+    bad = twin_seeds(o.seed, 5, 3, 2)["piles"][1]
+
+    def funnel_repose(cfg, profile, seed, levels, folder):
+        twin_fakes.fake_repose(cfg, profile, seed, levels, folder)
+        if seed == bad:  # upside down: wide at the top, a flank rising outward
+            p = Path(folder) / "yade" / "particles.csv"
+            df = pd.read_csv(p)
+            df["z"] = df["z"].max() - df["z"] + df["radius"]
+            df.to_csv(p, index=False)
+
+    truth = make_twin(o, simulate=lambda k: funnel_repose if k == "repose" else twin_fakes.fake_bending,
+                      log=lambda m: None)
+    rec = load_recordings(o.out)
+    assert len(rec.photos) == 5
+    assert [Path(r["run"]).name for r in truth["piles_repeated"]] == [f"seed_{bad}"]
+    assert f"seed_{bad}" not in " ".join(truth["runs"]["piles"])
+    assert "repeated" in yaml.safe_load((Path(o.out) / "recordings.yaml").read_text())["notes"]

@@ -251,6 +251,37 @@ def _conceal_peak(o: TwinOptions, p: Prepared, runs: Runs, log, levels: dict, re
     return levels, peak.x, record
 
 
+MAX_PILE_REPEATS = 5  # failed piles repeated at most this many times (from the seeds after the piles')
+
+
+def measurable_piles(runs: Runs, cfg: dict, levels: dict, seeds: list[int], mm_per_px: float, log):
+    """(the pile runs the camera can measure, the ones repeated): a pile whose photo has no
+    descending flank (material lifted with a sticky wall stands as a shell: the wall-adhesion twin,
+    2026-12-21) is repeated with the next seed, as a lab repeats a failed test; the diagnosis gets
+    the measured photos and a note of how many were repeated."""
+    from demcal.diagnose.photograph import rendered_pile
+    from demcal.errors import UserError
+    good, repeated, nxt = [], [], max(seeds) + 1
+    queue = list(seeds)
+    while queue:
+        for folder in runs.folders("repose", cfg, levels, queue, "twin"):
+            try:
+                rendered_pile(folder, mm_per_px)
+                good.append(folder)
+            except UserError as exc:
+                repeated.append({"run": str(folder), "why": str(exc)})
+                log(f"pile {folder.name} cannot be measured by the camera; repeating it with seed {nxt}")
+        queue = []
+        if len(good) < len(seeds):
+            if len(repeated) > MAX_PILE_REPEATS:
+                raise UserError(f"{len(repeated)} of the piles cannot be measured from a photo (no descending flank; "
+                                f"last: {repeated[-1]['why']}): this setting does not form cones; lower --strength or "
+                                "record fewer piles (--piles)")
+            queue = list(range(nxt, nxt + len(seeds) - len(good)))
+            nxt += len(queue)
+    return good, repeated
+
+
 def write_piles(folders: list[Path], out: Path, mm_per_px: float, rng, camera: str = "lab") -> tuple[list, list, list]:
     """pile_i.jpg per run through the lab camera, or pile_i.png (the rendered picture itself) with
     an ideal one; (photo entries, angles, shots)."""
@@ -351,7 +382,8 @@ def make_twin(o: TwinOptions, *, simulate=None, log=print) -> dict:
     overlay_path = ts.write_overlay(p.work / "overlay.yaml", over, "demcal twin: the hidden model, re-tuned")
     write_json_atomic(p.work / "levels.json", {"source": "demcal twin, re-tuned", "calibrated": levels})
     log("recording: " + " and ".join((["piles"] if o.piles else []) + (["mats"] if o.bending else [])))
-    pile_runs = runs.folders("repose", twin_cfg, levels, p.seeds["piles"], "twin") if o.piles else []
+    pile_runs, repeated = measurable_piles(runs, twin_cfg, levels, p.seeds["piles"], o.mm_per_px, log) \
+        if o.piles else ([], [])
     mat_runs = runs.folders("bending", twin_cfg, levels, p.seeds["mats"], "twin") if o.bending else []
     out = Path(o.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -361,7 +393,11 @@ def make_twin(o: TwinOptions, *, simulate=None, log=print) -> dict:
     piles = (write_piles(pile_runs, out, o.mm_per_px, np.random.default_rng([o.seed, 1]), o.camera)
              if o.piles else ([], [], []))
     mats = write_mats(mat_runs, out, p.cfg, o, np.random.default_rng([o.seed, 2])) if o.bending else None
-    (out / FILE_NAME).write_text(yaml.safe_dump(recordings_doc(o, p.cfg, piles, mats), sort_keys=False))
+    doc = recordings_doc(o, p.cfg, piles, mats)
+    if repeated:
+        doc["notes"] += (f"; {len(repeated)} pile(s) did not form a cone the camera could measure (a flank rising "
+                         "outward) and were repeated, as a lab repeats a failed test")
+    (out / FILE_NAME).write_text(yaml.safe_dump(doc, sort_keys=False))
     rec = load_recordings(out)  # the twin is only done when its recordings load
     recorded = {**({"angle_deg": summary_of(piles[1])} if o.piles else {}),
                 **({"strength_Pa": summary_of(mats[2])} if mats else {})}
@@ -377,7 +413,7 @@ def make_twin(o: TwinOptions, *, simulate=None, log=print) -> dict:
         "retuned": {ANGLE_FACTOR: {"from": p.levels.get(ANGLE_FACTOR), "to": levels.get(ANGLE_FACTOR)},
                     "bending_test.bonds.force_factor": {"from": float(p.cfg["bending_test"]["bonds"]["force_factor"]),
                                                          "to": ff}},
-        "concealment": record, "seeds": p.seeds, "recorded": recorded,
+        "concealment": record, "seeds": p.seeds, "piles_repeated": repeated, "recorded": recorded,
         "recorded_vs_baseline": how_well(record, recorded),
         "camera": {"kind": o.camera, "mm_per_px": o.mm_per_px, "shots": piles[2]},
         "load_cell": {"noise_share_of_peak": o.load_noise, "lab_dt_s": o.lab_dt_s,
