@@ -270,7 +270,7 @@ def measurable_piles(runs: Runs, cfg: dict, levels: dict, seeds: list[int], mm_p
                 good.append(folder)
             except UserError as exc:
                 repeated.append({"run": str(folder), "why": str(exc)})
-                log(f"pile {folder.name} cannot be measured by the camera; repeating it with seed {nxt}")
+                log(f"pile {folder.name} cannot be measured by the camera ({exc}); it will be repeated")
         queue = []
         if len(good) < len(seeds):
             if len(repeated) > MAX_PILE_REPEATS:
@@ -279,6 +279,7 @@ def measurable_piles(runs: Runs, cfg: dict, levels: dict, seeds: list[int], mm_p
                                 "record fewer piles (--piles)")
             queue = list(range(nxt, nxt + len(seeds) - len(good)))
             nxt += len(queue)
+            log(f"repeating {len(queue)} pile(s) with seed(s) {', '.join(map(str, queue))}")
     return good, repeated
 
 
