@@ -61,6 +61,13 @@ CASES = {
     # recordings see; wall_friction stays in the table with its result
     "outside-wall_adhesion-0.8": ("wall_adhesion", 0.8, 11),
 }
+# Recording-design variants (not counted in the totals): the same twin (its runs shared) recorded
+# with 5 mats instead of 3. capillary_bridges-0.8's hold decay was 9.3 se off on 2.5 Welch df from
+# 3 + 3 values, not flagged among 25 tests; its diagnosis said 4-5 replicates a side would resolve
+# it (2026-12-21). Case id -> (base case, extra `demcal twin` options).
+VARIANTS = {"capillary_bridges-0.8-mats5": ("capillary_bridges-0.8", ["--mats", "5"])}
+for _v, (_base, _) in VARIANTS.items():
+    CASES[_v] = CASES[_base]
 COLUMNS = ["case", "true", "strength", "named", "verdict", "correct", "located", "misfit_flagged_before",
            "misfit_flagged_after", "reduction", "twin_wall_s", "twin_cpu_s", "diagnosis_wall_s", "diagnosis_cpu_s",
            "runs_simulated", "runs_cached"]
@@ -118,9 +125,10 @@ def keep(case: str, out: Path, kept: Path, code_commit: str | None, log) -> None
         shutil.copyfile(src / "times.json", dst / "times.json")
     (kept / "truth").mkdir(parents=True, exist_ok=True)
     shutil.copyfile(out / "truth" / f"{case}.json", kept / "truth" / f"{case}.json")
-    if case in TWIN_RUNS_KEPT and (out / "truth" / f"{case}_work").is_dir():
-        pack(out / "truth" / f"{case}_work", kept / "twin_runs" / case, code_commit=code_commit, repo=ROOT,
-             note=f"demcal twin's runs of {case}")
+    work = VARIANTS[case][0] if case in VARIANTS else case  # a variant adds its runs to its base's
+    if work in TWIN_RUNS_KEPT and (out / "truth" / f"{work}_work").is_dir():
+        pack(out / "truth" / f"{work}_work", kept / "twin_runs" / work, code_commit=code_commit, repo=ROOT,
+             note=f"demcal twin's runs of {work}")
     if (out / "cache").is_dir():
         m = pack(out / "cache", kept / ARCHIVE, code_commit=code_commit, repo=ROOT,
                  note="benchmarks/diagnosis_twins.py shared cache (tiny, config/config.yaml at the 2026-12-16 levels)")
@@ -140,6 +148,9 @@ def run_case(case: str, out: Path, jobs: int, seeds: int, log) -> dict:
                 "--levels", str(LEVELS), "--out", str(rec), "--truth", str(truth), "--jobs", str(jobs)]
         if mech != "none":
             argv += ["--strength", str(strength)]
+        if case in VARIANTS:  # the base case's runs, more replicates recorded
+            base, extra = VARIANTS[case]
+            argv += [*extra, "--work", str(out / "truth" / f"{base}_work")]
         try:
             times["twin_wall_s"], times["twin_cpu_s"] = _timed(argv, log)
         except SystemExit as exc:  # one case failing does not stop the others: the table says it
@@ -196,6 +207,8 @@ def row(case: str, out: Path) -> dict | None:
 
 
 def totals(rows: list[dict]) -> list[str]:
+    variants = [r for r in rows if r["case"] in VARIANTS]
+    rows = [r for r in rows if r["case"] not in VARIANTS]
     inlib = [r for r in rows if r["true"] not in ("none",) and "outside" not in r["true"]]
     nulls = [r for r in rows if r["true"] == "none"]
     outside = [r for r in rows if "outside" in r["true"]]
@@ -211,6 +224,9 @@ def totals(rows: list[dict]) -> list[str]:
         "CPU seconds per diagnosis (YADE children, this process' own time not counted): "
         + (f"median {sorted(cpu)[len(cpu) // 2]:.0f}, range {min(cpu):.0f}-{max(cpu):.0f} over {len(cpu)}" if cpu else "-"),
         "failed (counted as wrong): " + (", ".join(failed) or "none"),
+        "recording-design variants (not counted above): "
+        + (", ".join(f"{r['case']} -> {r['verdict']}" + (f" ({r['named']})" if r["named"] else "") for r in variants)
+           or "none"),
     ]
 
 
