@@ -147,16 +147,31 @@ class PooledLineRule(RefinementRule):
             df = line.dof
             s_new = (self.target - float(line.beta[0])) / float(line.beta[1])
         else:
-            if last.n >= OWN_MIN and self.passes(last):
+            # every run made at the last setting (its rounds pooled: their seeds are all different)
+            here = Round(last.position, list(_angles([r for r in rounds if abs(r.position - last.position) < 1e-9])))
+            if here.n >= OWN_MIN and self.passes(here):
                 return Decision(CALIBRATED, last.position, last.n,
-                                f"{last.mean:.2f} +- {last.half_width:.2f} deg (this setting's own {last.n} seeds) "
+                                f"{here.mean:.2f} +- {here.half_width:.2f} deg (this setting's own {here.n} runs) "
                                 f"lies inside {self.target:g} +- {self.tolerance:g}", seed_offset=used,
-                                interval=(last.mean, last.half_width, last.n, 1))
+                                interval=(here.mean, here.half_width, here.n, 1))
             x, y = _positions(rounds), _angles(rounds)
             level = y - self.model_slope * x  # the angle at s = 0, run by run, on the model's slope
             sd = float(np.std(level, ddof=1)) if len(y) > 1 else math.nan
             df = len(y) - 1
             s_new = (self.target - float(level.mean())) / self.model_slope
+            if here.n >= 2 and abs(here.mean - self.target) <= self.close_share * self.tolerance:
+                # close, and no slope to steer by yet: stay and add the runs its own interval needs
+                # (a hand-over already on target: moving by noise would only scatter the runs)
+                need = max(self.seeds_needed(here.sd), OWN_MIN)
+                if need > here.n:
+                    n = min(max(need - here.n, self.min_round), self.max_seeds)
+                    if used + n > self.max_runs:
+                        return Decision(NOT_CALIBRATED, last.position, last.n,
+                                        f"{REASON_BUDGET}: {used} of {self.max_runs} runs used, {n} more needed at "
+                                        f"{here.mean:.2f} +- {here.half_width:.2f} deg", seed_offset=used)
+                    return Decision(SIMULATE, last.position, n,
+                                    f"{here.mean:.2f} deg over {here.n} runs is close, no slope yet: {n} more runs "
+                                    "here", seed_offset=used)
         # noise too large: even the whole budget at one setting would not fit the interval
         if df >= self.min_noise_df and math.isfinite(sd):
             sd_low = sd * math.sqrt(df / stats.chi2.ppf(0.975, df))
