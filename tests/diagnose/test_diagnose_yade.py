@@ -6,13 +6,22 @@ diagnosis with 3 seeds, two candidates (hold_relaxation and compaction_bonds, bo
 mat) and force_factor as the re-tunable baseline parameter. The full library and the other cases
 are the benchmark's (benchmarks/diagnosis_twins.py, docs/diagnosis.md)."""
 import json
+from pathlib import Path
 
 import pytest
 
 from demcal.cli import main
+from demcal.diagnose.run_archive import unpack
 
 pytestmark = pytest.mark.yade
 LEVELS = "docs/measurements/2026-12-16-locate/levels.json"
+# 2026-12-21 15:32 with the kept cache (this machine's math path): 1 passed in 31 min on 2 cores
+# shared with two other YADE jobs; the diagnosis simulated 9 runs (the two refits), 18 cached.
+# the twins benchmark's packed run cache (same config, profile, levels and seeds): the baseline mats,
+# force_factor's sensitivity and the two signatures come from it where this machine's math path and
+# scene code match (unpack leaves other runs out), so the CI pays the twin and the refit; elsewhere
+# the diagnosis runs cold, as before (~40 min of CPU)
+KEPT_CACHE = Path(__file__).resolve().parents[2] / "docs" / "measurements" / "diagnosis-twins" / "run_cache"
 
 
 # Found by the fresh-clone CI of bd5b6ec (2026-12-21, docs/diagnosis.md "A quantised springback"):
@@ -28,8 +37,11 @@ def test_twin_then_diagnose_names_the_concealed_hold_relaxation(tmp_path):
     t = json.loads(truth.read_text())
     assert t["concealment"]["peak"]["steps"]  # the peak was checked (and re-tuned where it moved)
     out = tmp_path / "diag"
+    counts = unpack(KEPT_CACHE, tmp_path / "cache", log=lambda m: None) if KEPT_CACHE.is_dir() else None
+    print("kept run cache:", counts)
     assert main(["diagnose", "--recordings", str(rec), "--out", str(out), "--config", "config/config.yaml",
                  "--profile", "tiny", "--levels", LEVELS, "--seeds", "3", "--jobs", "1",
+                 "--cache", str(tmp_path / "cache"),
                  "--mechanisms", "hold_relaxation", "compaction_bonds", "--parameters", "force_factor"]) == 0
     d = json.loads((out / "diagnosis.json").read_text())
     assert d["mismatch"], d["summary"]
@@ -37,3 +49,4 @@ def test_twin_then_diagnose_names_the_concealed_hold_relaxation(tmp_path):
     assert d["mechanism"] == "hold_relaxation", d["summary"]
     assert d["fit_after"]["flagged"] <= 0.5 * d["fit_before"]["flagged"], d["summary"]
     assert (out / "misfit.png").is_file() and d["figures"]["after"]
+    print("runs:", d["runs"])
