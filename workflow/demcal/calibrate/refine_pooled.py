@@ -45,7 +45,13 @@ OWN_MIN = 8  # a round's own interval passes only on this many seeds: on fewer i
 
 
 def _tq(dof: int) -> float:
-    return float(stats.t.ppf(0.975, dof)) if dof >= 1 else math.inf
+    """The two-sided 95 % Student quantile on dof degrees of freedom."""
+    return t95(dof + 1)
+
+
+def _spread_low(sd: float, df: int) -> float:
+    """The lower 95 % bound of a spread sd estimated on df degrees of freedom."""
+    return sd * math.sqrt(df / stats.chi2.ppf(0.975, df))
 
 
 @dataclass
@@ -174,7 +180,7 @@ class PooledLineRule(RefinementRule):
                                     "here", seed_offset=used)
         # noise too large: even the whole budget at one setting would not fit the interval
         if df >= self.min_noise_df and math.isfinite(sd):
-            sd_low = sd * math.sqrt(df / stats.chi2.ppf(0.975, df))
+            sd_low = _spread_low(sd, df)
             if self.seeds_needed(sd_low, share=1.0) > self.max_runs:
                 return Decision(NOT_CALIBRATED, last.position, last.n,
                                 f"{REASON_NOISE}: the seed-to-seed spread is {sd:.2f} deg (at least {sd_low:.2f}, "
@@ -201,7 +207,7 @@ class PooledLineRule(RefinementRule):
         n = min(n, self.max_seeds)
         if used + n > self.max_runs and sloped and df >= self.min_noise_df:
             # the optimistic spread (its lower 95 % bound) and the whole budget left at one setting
-            sd_low = sd * math.sqrt(df / stats.chi2.ppf(0.975, df))
+            sd_low = _spread_low(sd, df)
             if line.half_width_after(s_new, self.max_runs - used, sd_low) > self.tolerance:
                 return Decision(NOT_CALIBRATED, last.position, last.n,
                                 f"{REASON_NOISE}: at a spread of {sd:.2f} deg (at least {sd_low:.2f}, 95 %) even the "

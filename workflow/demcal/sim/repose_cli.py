@@ -44,31 +44,28 @@ def measure_pile(particles_csv: Path, out_png: Path, *, image_required: bool = T
     pixel = float(df["radius"].median()) / 5.0
     try:
         views, images = measure_front_views(df, pixel_size_m=pixel, azimuths_deg=DEFAULT_VIEWS)
+        write_png(out_png, annotate(images[0], views.views[0]))
+        image = {"angle_image_deg": views.angle_deg, "angle_image_left_deg": views.angle_left_deg,
+                 "angle_image_right_deg": views.angle_right_deg, "angle_image_spread_deg": views.spread_deg}
+        image_detail = views.to_dict()
     except UserError as exc:
         if image_required:
             raise
         from demcal.imaging.render import render_front_view
         write_png(out_png, render_front_view(df, pixel_size_m=pixel, azimuth_deg=0.0))
-        image = {k: None for k in ("angle_image_deg", "angle_image_left_deg", "angle_image_right_deg",
-                                   "angle_image_spread_deg")}
-        return {"angle_deg": geo.angle_deg, "angle_left_deg": geo.angle_left_deg,
-                "angle_right_deg": geo.angle_right_deg, "angle_spread_deg": geo.spread_deg,
-                "angle_section_deg": section_angle, **image, "geometric": geo.to_dict(), "section": section_detail,
-                "image": {"error": str(exc)}}
-    write_png(out_png, annotate(images[0], views.views[0]))
+        image = dict.fromkeys(("angle_image_deg", "angle_image_left_deg", "angle_image_right_deg",
+                               "angle_image_spread_deg"))
+        image_detail = {"error": str(exc)}
     return {
         "angle_deg": geo.angle_deg,
         "angle_left_deg": geo.angle_left_deg,
         "angle_right_deg": geo.angle_right_deg,
         "angle_spread_deg": geo.spread_deg,
         "angle_section_deg": section_angle,
-        "angle_image_deg": views.angle_deg,
-        "angle_image_left_deg": views.angle_left_deg,
-        "angle_image_right_deg": views.angle_right_deg,
-        "angle_image_spread_deg": views.spread_deg,
+        **image,
         "geometric": geo.to_dict(),
         "section": section_detail,
-        "image": views.to_dict(),
+        "image": image_detail,
     }
 
 
