@@ -81,6 +81,23 @@ def test_summary_of_a_pooled_line_calibration_reports_the_line_interval():
     assert v["own_seeds"]["n_seeds"] == 5 and v["n_seeds"] == 5  # the final setting's own runs, beside it
 
 
+def test_summary_reports_every_run_at_the_final_setting_when_they_decided():
+    """The pooled rule stays at a close setting and adds runs: the verdict rests on all of them, and
+    calibration.json must say so (its interval, its run count), with the last round's own beside it.
+    A budget stop's last_round quotes the same interval its reason does."""
+    rows = [{"round": k, "position": 0.1, "point": "sp0_100000", "seeds": n, "angles": a, "X6": 0.04, "X9": 0.5,
+             "X10": 0.5} for k, (n, a) in enumerate([(6, [30.0, 44.0, 36.0, 41.0, 33.0, 39.0]),
+                                                       (4, [38.0, 35.0, 40.0, 34.0])])]
+    for action, key in (("calibrated", "verified"), ("not_calibrated", "last_round")):
+        final = {"action": action, "reason": "r", "rule": "pooled_line",
+                 "interval": {"mean_deg": 37.0, "half_width_deg": 1.9, "runs": 10, "settings": 1}}
+        s, _ = calibration_summary(final, rows, FACTORS, 37.36, 2.0, n_runs=30, run_seconds=1.0, profile="tiny",
+                                   refine_runs=10)
+        v = s[key]
+        assert v["n_seeds"] == 10 and v["ci95_deg"] == [37.0 - 1.9, 37.0 + 1.9], v
+        assert "all 10 refine runs at the final setting" in v["from"] and v["own_seeds"]["n_seeds"] == 4
+
+
 @pytest.mark.parametrize("rule", ["one_setting", "pooled_line"])
 def test_the_refine_stage_file_loop_with_either_rule(tmp_path, monkeypatch, rule):
     """refine_decide's loop on disk (decisions/<k>.json, runs/<seed>/result.json) with synthetic

@@ -96,6 +96,20 @@ def test_stops_with_the_right_reason():
     assert rule.runs_used(rounds) <= 10
 
 
+def test_a_budget_stop_carries_the_interval_its_reason_quotes():
+    """calibration.json's last_round reports the interval the stop was judged on (the line, or
+    every run at the last setting), not only the last round's own seeds."""
+    from demcal.calibrate.refine import Round
+    rule = PooledLineRule(start=np.zeros(1), direction=np.ones(1), model_slope=8.0, target=TARGET,
+                          tolerance=2.0, max_runs=16, max_seeds=16)
+    # no usable slope (one setting), close to target, two rounds there: stays, then runs out of budget
+    here = [Round(0.0, [36.0, 44.0, 30.0, 41.0, 33.0, 39.0]), Round(0.0, [38.0, 31.0, 45.0, 35.0, 40.0, 34.0])]
+    d = rule.decide(here)
+    assert d.action == NOT_CALIBRATED and d.reason.startswith(REASON_BUDGET), d.reason
+    mean, hw, runs, settings = d.interval
+    assert runs == 12 and settings == 1 and f"{mean:.2f} +- {hw:.2f}" in d.reason
+
+
 def test_same_rounds_same_decision():
     rng = np.random.default_rng(5)
     rule, sim = pooled(rng), independent(rng)

@@ -76,7 +76,7 @@ class Decision:
     seed_offset: int = 0             # the round's seeds are seeds[seed_offset : seed_offset + n_seeds]
                                      # (0 here: every round starts the list again; the pooled-line
                                      # rule's rounds take the next seeds)
-    interval: tuple | None = None    # calibrated: (mean, 95 % half-width, runs, settings) that verified it
+    interval: tuple | None = None    # (mean, 95 % half-width, runs, settings) that verified it, or that a stop quotes
                                      # (None here: the last round's own seeds)
 
 

@@ -174,7 +174,8 @@ class PooledLineRule(RefinementRule):
                     if used + n > self.max_runs:
                         return Decision(NOT_CALIBRATED, last.position, last.n,
                                         f"{REASON_BUDGET}: {used} of {self.max_runs} runs used, {n} more needed at "
-                                        f"{here.mean:.2f} +- {here.half_width:.2f} deg", seed_offset=used)
+                                        f"{here.mean:.2f} +- {here.half_width:.2f} deg", seed_offset=used,
+                                        interval=(here.mean, here.half_width, here.n, 1))
                     return Decision(SIMULATE, last.position, n,
                                     f"{here.mean:.2f} deg over {here.n} runs is close, no slope yet: {n} more runs "
                                     "here", seed_offset=used)
@@ -218,7 +219,9 @@ class PooledLineRule(RefinementRule):
                             f"{REASON_BUDGET}: {used} of {self.max_runs} runs used, the next round needs {n}"
                             + (f" (the line gives {line.predict(last.position)[0]:.2f} +- "
                                f"{line.predict(last.position)[1]:.2f} deg at the last setting)" if sloped else ""),
-                            seed_offset=used)
+                            seed_offset=used,
+                            interval=((*line.predict(last.position), len(_angles(line.rounds)),
+                                       len(_settings(line.rounds))) if sloped else None))
         how = (f"the line through {len(_angles(line.rounds))} runs crosses {self.target:g} at s = {s_new:+.3f}"
                if sloped else f"no significant slope yet: the pooled level on the model's slope "
                               f"{self.model_slope:.2f} deg per unit gives s = {s_new:+.3f}")

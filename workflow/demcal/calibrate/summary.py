@@ -21,16 +21,25 @@ def _interval(angles):
 
 
 def _answer(final: dict, last, target: float) -> dict:
-    """The interval that decided: the last round's own seeds, or (pooled-line rule, calibrated) the
-    line through every refine run read at the last round's setting; the round's own mean beside it."""
+    """The interval that decided, or (not calibrated) the one the stopping reason quotes: the last
+    round's own seeds; or, with the pooled-line rule, the line through every refine run read at
+    the last round's setting, or every run made at that setting over several rounds. The round's
+    own mean stays beside it."""
     own = {"mean_deg": float(last["mean_deg"]), "ci95_deg": [float(last["ci95_low_deg"]), float(last["ci95_high_deg"])],
            "n_seeds": int(last["seeds"])}
     iv = final.get("interval")
-    if final["action"] == CALIBRATED and iv and iv.get("settings", 1) > 1:
+    if iv and (iv.get("settings", 1) > 1 or int(iv["runs"]) > int(last["seeds"])):
         m, hw = float(iv["mean_deg"]), float(iv["half_width_deg"])
-        out = {"mean_deg": m, "ci95_deg": [m - hw, m + hw], "n_seeds": int(last["seeds"]),
-               "from": f"a line through {int(iv['runs'])} refine runs at {int(iv['settings'])} settings "
-                       "(calibration.rule: pooled_line), read at the final setting", "own_seeds": own}
+        if iv.get("settings", 1) > 1:
+            source = (f"a line through {int(iv['runs'])} refine runs at {int(iv['settings'])} settings "
+                      "(calibration.rule: pooled_line), read at the final setting")
+        else:
+            source = (f"all {int(iv['runs'])} refine runs at the final setting, over several rounds "
+                      "(calibration.rule: pooled_line)")
+        # n_seeds: runs at the final setting (for the line, the last round's; its other runs are elsewhere)
+        n_here = int(last["seeds"]) if iv.get("settings", 1) > 1 else int(iv["runs"])
+        out = {"mean_deg": m, "ci95_deg": [m - hw, m + hw], "n_seeds": n_here, "from": source,
+               "own_seeds": own}
     else:
         out = own
     out["relative_error_percent"] = 100 * abs(out["mean_deg"] - target) / target
