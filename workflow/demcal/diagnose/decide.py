@@ -208,6 +208,59 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
                      "; ".join(reasons) if reasons else "passes every criterion")
 
 
+def d_aic_bound(residual, se, baseline_sensitivity, baseline_lower, baseline_upper, signature, known,
+                base_chi2: float) -> float:
+    """The most dAIC a candidate can score while its signature is known only on the segments `known`
+    (a mask): its full chi2 is at least its best fit on those segments alone, since the others'
+    contributions are >= 0 whatever their signature, so dAIC <= chi2_baseline - min chi2_known - 2."""
+    k = np.asarray(known, bool)
+    r, se = np.asarray(residual, float)[k], np.asarray(se, float)[k]
+    J = np.asarray(baseline_sensitivity, float).reshape(k.size, -1)[k]
+    return float(base_chi2 - _fit(r, se, J, baseline_lower, baseline_upper, np.asarray(signature, float)[k]).chi2
+                 - 2.0)
+
+
+def can_change_verdict(bound: float, best_accepted: float | None) -> bool:
+    """Whether a candidate whose dAIC is at most `bound` could change decide's verdict: it must be
+    able to pass rule 3 (dAIC >= AIC_GAIN) and to beat or tie (rule 4, within TIE_AIC) the best
+    accepted candidate so far. A candidate that cannot is not accepted as top or as a rival in any
+    case, so leaving it out leaves the verdict, the name and a tie's partner as they are."""
+    if bound < AIC_GAIN:
+        return False
+    return best_accepted is None or best_accepted - bound < TIE_AIC
+
+
+def signatures_that_matter(residual, se, names, *, first: dict, rest: dict, known, baseline_sensitivity,
+                           baseline_lower, baseline_upper, **common) -> tuple[dict, dict]:
+    """Branch and bound over the dear part of the signatures. first: {mechanism: signature} known
+    on the segments `known` (complete for a mechanism acting on nothing else); rest: {mechanism:
+    callable returning its full signature} for those acting on other segments too. Candidates of
+    `rest` are completed in order of their dAIC bound while can_change_verdict holds for them.
+    Returns ({mechanism: signature} to decide on, {left out: (its bound, the best accepted dAIC
+    then, or None)}): decide on the first gives the verdict, name and tie partner decide on every
+    completed signature would."""
+    args = dict(baseline_sensitivity=baseline_sensitivity, baseline_lower=baseline_lower,
+                baseline_upper=baseline_upper, **common)
+    sigs = {m: v for m, v in first.items() if m not in rest}
+
+    def best_accepted():
+        ok = [c.d_aic for c in decide(residual, se, names, signatures=sigs, **args).candidates if c.accepted] \
+            if sigs else []
+        return max(ok) if ok else None
+
+    base_chi2 = decide(residual, se, names, signatures={}, **args).baseline.chi2
+    bounds = {m: d_aic_bound(residual, se, baseline_sensitivity, baseline_lower, baseline_upper, first[m], known,
+                             base_chi2) for m in rest}
+    left_out, best = {}, best_accepted()
+    for m in sorted(rest, key=lambda x: -bounds[x]):
+        if can_change_verdict(bounds[m], best):
+            sigs[m] = np.asarray(rest[m](), float)
+            best = best_accepted()
+        else:
+            left_out[m] = (bounds[m], best)
+    return sigs, left_out
+
+
 def standard_errors(se, J, s=None) -> np.ndarray:
     """Standard errors of the fitted coded steps (baseline parameters, then the strength when s is
     given) from the unbounded weighted least-squares covariance (X'WX)^-1: the refit's intervals."""

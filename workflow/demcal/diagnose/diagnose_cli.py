@@ -2,7 +2,7 @@
 left out, that physics refitted and the fit re-simulated (docs/diagnosis.md, "Diagnosing").
 
     demcal diagnose --recordings DIR --out OUT --levels FILE [--config FILE] [--profile NAME]
-                    [--seeds 3] [--cache DIR] [--jobs 2] [--locate-only]
+                    [--seeds 3] [--cache DIR] [--jobs 2] [--locate-only] [--all-signatures]
 
 Writes OUT/diagnosis.json (mismatch, located, mechanism, candidates, fit_before, fit_after,
 held_out, summary), OUT/summary.txt, OUT/before/ and OUT/after/ (located rows and figures of the
@@ -36,6 +36,9 @@ def add_arguments(p):
                    help="candidate mechanisms (default: the whole library)")
     p.add_argument("--refit-steps", type=int, default=2, help="re-simulated refit steps at most (default 2)")
     p.add_argument("--locate-only", action="store_true", help="locate the mismatch only (no signatures, no refit)")
+    p.add_argument("--all-signatures", action="store_true",
+                   help="measure every candidate's signature on every test, also where it cannot change the verdict "
+                        "(costs more; the check of the bound that leaves them out)")
 
 
 def options(args):
@@ -44,7 +47,8 @@ def options(args):
     return Options(recordings=Path(args.recordings), out=Path(args.out), config=path(args.config),
                    profile=args.profile, levels=path(args.levels), seeds=args.seeds, seed_base=args.seed_base,
                    cache=path(args.cache), jobs=args.jobs, alpha=args.alpha, parameters=args.parameters,
-                   mechanisms=args.mechanisms, locate_only=args.locate_only, refit_steps=args.refit_steps)
+                   mechanisms=args.mechanisms, locate_only=args.locate_only, refit_steps=args.refit_steps,
+                   all_signatures=args.all_signatures)
 
 
 def log(msg: str) -> None:

@@ -5,7 +5,8 @@ re-simulation -> write.
             (demcal.diagnose.locate); nothing flagged: no mismatch, nothing more is simulated;
 2. weigh    the baseline parameters' sensitivities (demcal.diagnose.baseline); when re-tuning them
             does not absorb the misfit, the signature (demcal.diagnose.signatures) of every
-            candidate acting on a flagged test; on the same seeds, cached in CACHE;
+            candidate acting on a flagged test, on its other tests only where that can change
+            the verdict (bounded_signatures); on the same seeds, cached in CACHE;
 3. decide   demcal.diagnose.decide's rule on the weighed segments, one test held out (evidence.py);
 4. refit    the named mechanism (both, for a tie) at the decided strength and re-tuned baseline,
             simulated on the same seeds and located again; up to `refit_steps` Gauss-Newton steps
@@ -52,6 +53,7 @@ class Options:
     mechanisms: list[str] | None = None
     locate_only: bool = False
     refit_steps: int = 2
+    all_signatures: bool = False  # every candidate's signature on every test (no bound: the check of it)
 
 
 @dataclass
@@ -67,6 +69,13 @@ class Setup:
     seeds: list[int]
     cache: Path
     counts: dict = field(default_factory=lambda: {"simulated": 0, "cached": 0})
+    used: set = field(default_factory=set)  # every run folder the answer rests on (signature files' runs too)
+
+    def use(self, folders) -> None:
+        root = self.cache.resolve()
+        for f in folders:
+            f = Path(f).resolve()
+            self.used.add(str(f.relative_to(root)) if f.is_relative_to(root) else str(f))
 
 
 def prepare(o: Options, log) -> Setup:
@@ -130,6 +139,7 @@ class Runner:
         done = sum(c for b in batches for *_, c in b[0])
         self.s.counts["simulated"] += todo
         self.s.counts["cached"] += done
+        self.s.use(f for b in batches for _, _, f, _, _ in b[0])
         self.log(f"{what}: {todo} run(s) to simulate, {done} cached ({self.o.jobs} at a time)")
         return ensure_batches(batches, self.s.profile, log=self.log, simulate=self.simulate, jobs=self.o.jobs)
 
@@ -185,24 +195,66 @@ def worth_measuring(s: Setup, t: ev.Table) -> tuple[list[str], dict[str, str]]:
     return keep, why
 
 
-def signatures_of(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], log) -> tuple[dict, list[str]]:
-    """{mechanism: signature per unit strength on the table's segments}, its runs in one batch."""
+def signatures_of(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], log,
+                  kinds: set | None = None) -> tuple[dict, dict]:
+    """({mechanism: signature per unit strength on the table's segments}, {mechanism: notes}), on
+    the tests of `kinds` only when given (0 on the others), every run in one batch."""
     from demcal.diagnose import twin_setting as ts
-    notes: list[str] = []
+    kinds = s.kinds if kinds is None else kinds
+    notes: dict = {}
     batches = [pair for m in mechanisms
-               for per_kind in [sg.batches(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=s.kinds)]
+               for per_kind in [sg.batches(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=kinds)]
                for kind_pair in per_kind.values() for pair in kind_pair]
-    log(f"stage 2/{STAGES}: signatures of {', '.join(mechanisms)}")
+    log(f"stage 2/{STAGES}: signatures of {', '.join(mechanisms)}"
+        + ("" if kinds == s.kinds else f" on {', '.join(sorted(kinds))}"))
     runner.run(batches, "signatures")
     sigs = {}
     for m in mechanisms:
-        rows = sg.measure(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=s.kinds, simulate=False, log=log)
+        rows = sg.measure(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=kinds, simulate=False, log=log)
         st = sg.SETTINGS[m]
         top = ts.documented_range(m)[1]
         # per unit of the parameter -> per unit strength (1 = the top of the documented range)
         sigs[m], missing = ev.line_up(t, rows, "per_unit", scale=top - st.off)
-        notes += [f"signature of {m} not measured at {x} (a seed had no value): taken as 0" for x in missing]
+        for kind in set(st.tests) & kinds:
+            path = sg.signature_file(s.cache, m, kind, s.cfg, s.profile, s.levels, s.seeds)
+            if path.is_file():
+                s.use(f for side in json.loads(path.read_text()).get("runs", {}).values() for f in side)
+        notes[m] = [f"signature of {m} not measured at {x} (a seed had no value): taken as 0" for x in missing]
     return sigs, notes
+
+
+def bounded_signatures(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], common: dict,
+                       log) -> tuple[dict, list[str], dict]:
+    """The candidates' signatures, each test's paid only where it can change the verdict
+    (docs/diagnosis.md, "Signatures only where they can change the verdict"): every candidate is
+    measured first on the tests with a flagged segment; one acting on other tests too (a pile
+    signature costs ~5-25 min of a core) is measured there only while its dAIC, bounded from the
+    flagged tests' segments alone, could still make it the named mechanism or a tie's partner
+    (decide.signatures_that_matter). Returns (signatures, notes, {left out: why})."""
+    from demcal.diagnose.decide import AIC_GAIN, TIE_AIC, signatures_that_matter
+    flagged_kinds = {KIND_OF_TEST[k[0]] for k, f in zip(t.keys, t.flagged) if f}
+    known = np.array([KIND_OF_TEST[k[0]] in flagged_kinds for k in t.keys])
+    first, notes = signatures_of(s, runner, t, mechanisms, log, kinds=flagged_kinds)
+    others = {m: sorted((set(sg.SETTINGS[m].tests) & s.kinds) - flagged_kinds) for m in mechanisms}
+
+    def completed(m):
+        def run():
+            full, more = signatures_of(s, runner, t, [m], log)
+            notes[m] = more[m]
+            return full[m]
+        return run
+
+    sigs, left = signatures_that_matter(t.residual, t.se, t.names, first=first, known=known,
+                                        rest={m: completed(m) for m in mechanisms if others[m]}, **common)
+    why = {}
+    for m, (bound, best) in left.items():
+        why[m] = (f"measured on {', '.join(sorted(flagged_kinds))} only: its dAIC can be at most {bound:.1f} whatever "
+                  f"its {', '.join(others[m])} signature, "
+                  + (f"below the {AIC_GAIN:g} acceptance needs" if best is None or bound < AIC_GAIN
+                     else f"not within {TIE_AIC:g} of the best accepted candidate's {best:.1f}")
+                  + f": it cannot change the verdict ({', '.join(others[m])} runs not paid)")
+        log(f"signature of {m}: {why[m]}")
+    return sigs, [n for m in sigs for n in notes[m]], why
 
 
 def entry_at(m: str, strength: float) -> dict | None:
@@ -381,10 +433,16 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
                                + ": a parameter error, re-calibrate.")
         if dec.verdict not in (NO_MISMATCH, PARAMETER_ERROR):  # re-tuning alone does not absorb it
             measured, skipped = worth_measuring(s, t)
-            result["not_measured"] = skipped
-            sigs, notes = signatures_of(s, runner, t, measured, log) if measured else ({}, [])
+            if not measured:
+                sigs, notes, pruned = {}, [], {}
+            elif o.all_signatures:
+                sigs, by_m = signatures_of(s, runner, t, measured, log)
+                notes, pruned = [n for m in sigs for n in by_m[m]], {}
+            else:
+                sigs, notes, pruned = bounded_signatures(s, runner, t, measured, common, log)
+            result["not_measured"] = {**skipped, **pruned}
             result["notes"] += notes
-            log(f"stage 3/{STAGES}: deciding among {', '.join(measured) or 'no candidate'} on {len(t.keys)} segments "
+            log(f"stage 3/{STAGES}: deciding among {', '.join(sigs) or 'no candidate'} on {len(t.keys)} segments "
                 f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
             dec = decide(t.residual, t.se, t.names, signatures=sigs, **common)
         else:
@@ -422,6 +480,7 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
         words += [f"Note: {n}." for n in result["notes"]]
     result["summary"] = " ".join(w for w in words if w)
     result["runs"] = dict(s.counts)
+    result["run_folders"] = sorted(s.used)  # relative to the cache
     result["wall_time_s"] = round(time.time() - t0, 1)
     _write(out, result, rows, text, built, s, repose, bending, after)
     log(f"stage 5/{STAGES}: wrote {out / 'diagnosis.json'} ({s.counts['simulated']} runs simulated, "
