@@ -28,12 +28,35 @@ from demcal.calibrate.refine_pooled import RULES  # noqa: E402
 from test_refine_rule import TARGET, Simulator, biased_model_rule, truth  # noqa: E402
 
 
-def study(rule_name: str, noise: str, sd: float, draws: int, seed_base: int, budget: int, tol: float = 2.0):
+def accurate_model_rule(rng, tolerance=2.0, max_runs=250):
+    """A hand-over like the default study's in YADE (2026-12-15/21: its optimum's first 8-43 runs
+    within ~1 deg of the target): a setting whose true angle is target +- 1.5 deg, the gradient's
+    direction within ~10 deg, its slope off by a factor 0.7-1.4."""
+    from demcal.calibrate.refine import RefinementRule
+    from test_refine_rule import gradient
+    x = np.array([-0.3, 0.0, 0.2]) + rng.uniform(-0.15, 0.15, 3)
+    want = TARGET + rng.uniform(-1.5, 1.5)
+    for _ in range(50):  # Newton along the gradient to the setting whose true angle is `want`
+        g = gradient(x)
+        x = x + (want - truth(x)) * g / float(g @ g)
+    g = gradient(x)
+    direction = g + rng.normal(0.0, 0.1 * np.linalg.norm(g) / np.sqrt(3), 3)
+    unit = direction / np.linalg.norm(direction)
+    slope = float(g @ unit) * rng.uniform(0.7, 1.4)
+    return RefinementRule(start=x, direction=direction, model_slope=slope, target=TARGET, tolerance=tolerance,
+                          max_runs=max_runs)
+
+
+HANDOVERS = {"biased": biased_model_rule, "accurate": accurate_model_rule}
+
+
+def study(rule_name: str, noise: str, sd: float, draws: int, seed_base: int, budget: int, tol: float = 2.0,
+          handover: str = "biased"):
     hits = wrong = 0
     runs = []
     for d in range(draws):
         rng = np.random.default_rng(seed_base + d)
-        base = biased_model_rule(rng, tolerance=tol, max_runs=budget)
+        base = HANDOVERS[handover](rng, tolerance=tol, max_runs=budget)
         rule = RULES[rule_name](start=base.start, direction=base.direction, model_slope=base.model_slope,
                                 target=TARGET, tolerance=tol, max_runs=budget, max_seeds=budget)
         share = 0.89 if noise == "shared" else 0.0  # 4 of 4.5 deg, as the test's simulator
@@ -53,14 +76,21 @@ def main(argv=None) -> int:
     ap.add_argument("--draws", type=int, default=200)
     ap.add_argument("--seed-base", type=int, default=5000)
     ap.add_argument("--budget", type=int, default=250)
+    ap.add_argument("--handover", choices=sorted(HANDOVERS), default="biased",
+                    help="biased: the model's optimum ~10 deg short (the test's); accurate: within 1.5 deg, as "
+                         "the default study's in YADE")
+    ap.add_argument("--rules", nargs="+", choices=sorted(RULES), default=list(RULES))
+    ap.add_argument("--noise", nargs="+", choices=("shared", "independent"), default=["shared", "independent"])
+    ap.add_argument("--sd", nargs="+", type=float, default=[4.5, 6.5, 9.2])
     a = ap.parse_args(argv)
-    print(f"draws {a.seed_base}-{a.seed_base + a.draws - 1}, budget {a.budget} runs, target {TARGET} +- 2 deg\n")
+    print(f"draws {a.seed_base}-{a.seed_base + a.draws - 1}, budget {a.budget} runs, target {TARGET} +- 2 deg, "
+          f"{a.handover} hand-over\n")
     print("| noise | sd (deg) | rule | calibrated, true angle inside | calibrated, outside | runs median | runs 5-95 % |")
     print("|---|---|---|---|---|---|---|")
-    for noise in ("shared", "independent"):
-        for sd in (4.5, 6.5, 9.2):
-            for name in RULES:
-                h, w, m, lo, hi = study(name, noise, sd, a.draws, a.seed_base, a.budget)
+    for noise in a.noise:
+        for sd in a.sd:
+            for name in a.rules:
+                h, w, m, lo, hi = study(name, noise, sd, a.draws, a.seed_base, a.budget, handover=a.handover)
                 print(f"| {noise} | {sd} | {name} | {h} of {a.draws} | {w} | {m:.0f} | {lo:.0f}-{hi:.0f} |", flush=True)
     return 0
 
