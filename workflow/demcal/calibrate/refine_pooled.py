@@ -165,20 +165,7 @@ class PooledLineRule(RefinementRule):
             sd = float(np.std(level, ddof=1)) if len(y) > 1 else math.nan
             df = len(y) - 1
             s_new = (self.target - float(level.mean())) / self.model_slope
-            stay = here.n >= 2 and abs(here.mean - self.target) <= self.close_share * self.tolerance
-            why = f"{here.mean:.2f} deg over {here.n} runs is close"
-            if not stay and here.n >= 2 and df >= 2 and len(_settings(rounds)) >= 2:
-                # once moved to where the pooled level puts the target, a further move smaller than
-                # that level's own noise is a move on noise: without it the rule hopped between
-                # settings 0.02 apart in 8-run rounds none of which could verify (YADE, 2026-12-21)
-                move, noise = abs(s_new - last.position) * abs(self.model_slope), _tq(df) * sd / math.sqrt(len(y))
-                stay = move <= noise
-                if stay and df >= self.min_noise_df and \
-                        self.seeds_needed(_spread_low(sd, df), share=1.0) > self.max_runs:
-                    stay = False  # no setting can verify at this spread: the noise stop below says so
-                why = (f"the pooled level asks for a move of {move:.2f} deg, inside its own noise "
-                       f"(+-{noise:.2f} deg, {len(y)} runs)")
-            if stay:
+            if here.n >= 2 and abs(here.mean - self.target) <= self.close_share * self.tolerance:
                 # close, and no slope to steer by yet: stay and add the runs its own interval needs
                 # (a hand-over already on target: moving by noise would only scatter the runs)
                 need = max(self.seeds_needed(here.sd), OWN_MIN)
@@ -189,8 +176,9 @@ class PooledLineRule(RefinementRule):
                                         f"{REASON_BUDGET}: {used} of {self.max_runs} runs used, {n} more needed at "
                                         f"{here.mean:.2f} +- {here.half_width:.2f} deg", seed_offset=used,
                                         interval=(here.mean, here.half_width, here.n, 1))
-                    return Decision(SIMULATE, last.position, n, f"{why}, no slope yet: {n} more runs here",
-                                    seed_offset=used)
+                    return Decision(SIMULATE, last.position, n,
+                                    f"{here.mean:.2f} deg over {here.n} runs is close, no slope yet: {n} more runs "
+                                    "here", seed_offset=used)
         # noise too large: even the whole budget at one setting would not fit the interval
         if df >= self.min_noise_df and math.isfinite(sd):
             sd_low = _spread_low(sd, df)
