@@ -184,11 +184,16 @@ def sensitivities(s: Setup, runner: Runner, t: ev.Table, base: dict, log) -> tup
 KIND_OF_TEST = {"pile": "repose", "compression": "bending", "bending": "bending"}
 
 
+def flagged_test_kinds(t: ev.Table) -> set[str]:
+    """The simulation kinds (repose, bending) of the tests with a flagged segment."""
+    return {KIND_OF_TEST[k[0]] for k, f in zip(t.keys, t.flagged) if f}
+
+
 def worth_measuring(s: Setup, t: ev.Table) -> tuple[list[str], dict[str, str]]:
     """The candidates whose signature is measured: those acting on a test with a flagged segment.
     One acting on none of them has no gain there (decide's rule 3 needs half of it there), so it
     is left out unmeasured, with the reason."""
-    flagged_kinds = {KIND_OF_TEST[k[0]] for k, f in zip(t.keys, t.flagged) if f}
+    flagged_kinds = flagged_test_kinds(t)
     keep = [m for m in s.mechanisms if set(sg.SETTINGS[m].tests) & flagged_kinds]
     why = {m: f"acts on {', '.join(sg.SETTINGS[m].tests)} only, where nothing is flagged: it cannot explain the "
               "flagged segments (not measured)" for m in s.mechanisms if m not in keep}
@@ -232,7 +237,7 @@ def bounded_signatures(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[s
     flagged tests' segments alone, could still make it the named mechanism or a tie's partner
     (decide.signatures_that_matter). Returns (signatures, notes, {left out: why})."""
     from demcal.diagnose.decide import AIC_GAIN, TIE_AIC, signatures_that_matter
-    flagged_kinds = {KIND_OF_TEST[k[0]] for k, f in zip(t.keys, t.flagged) if f}
+    flagged_kinds = flagged_test_kinds(t)
     known = np.array([KIND_OF_TEST[k[0]] in flagged_kinds for k in t.keys])
     first, notes = signatures_of(s, runner, t, mechanisms, log, kinds=flagged_kinds)
     others = {m: sorted((set(sg.SETTINGS[m].tests) & s.kinds) - flagged_kinds) for m in mechanisms}
