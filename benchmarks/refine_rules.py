@@ -51,14 +51,15 @@ HANDOVERS = {"biased": biased_model_rule, "accurate": accurate_model_rule}
 
 
 def study(rule_name: str, noise: str, sd: float, draws: int, seed_base: int, budget: int, tol: float = 2.0,
-          handover: str = "biased"):
+          handover: str = "biased", pass_quantile: float = 0.975):
     hits = wrong = 0
     runs = []
     for d in range(draws):
         rng = np.random.default_rng(seed_base + d)
         base = HANDOVERS[handover](rng, tolerance=tol, max_runs=budget)
         rule = RULES[rule_name](start=base.start, direction=base.direction, model_slope=base.model_slope,
-                                target=TARGET, tolerance=tol, max_runs=budget, max_seeds=budget)
+                                target=TARGET, tolerance=tol, max_runs=budget, max_seeds=budget,
+                                **({"pass_quantile": pass_quantile} if rule_name == "pooled_line" else {}))
         share = 0.89 if noise == "shared" else 0.0  # 4 of 4.5 deg, as the test's simulator
         sim = Simulator(rng, sd_packing=share * sd, sd_run=float(np.sqrt(1 - share ** 2)) * sd, n_seeds=budget + 1)
         dec, rounds = run_refinement(rule, sim, max_rounds=200)
@@ -82,15 +83,18 @@ def main(argv=None) -> int:
     ap.add_argument("--rules", nargs="+", choices=sorted(RULES), default=list(RULES))
     ap.add_argument("--noise", nargs="+", choices=("shared", "independent"), default=["shared", "independent"])
     ap.add_argument("--sd", nargs="+", type=float, default=[4.5, 6.5, 9.2])
+    ap.add_argument("--pass-quantile", type=float, default=0.975,
+                    help="pooled_line only: the pass interval's quantile (0.975: the 95 %% two-sided interval)")
     a = ap.parse_args(argv)
     print(f"draws {a.seed_base}-{a.seed_base + a.draws - 1}, budget {a.budget} runs, target {TARGET} +- 2 deg, "
-          f"{a.handover} hand-over\n")
+          f"{a.handover} hand-over, pooled_line pass quantile {a.pass_quantile}\n")
     print("| noise | sd (deg) | rule | calibrated, true angle inside | calibrated, outside | runs median | runs 5-95 % |")
     print("|---|---|---|---|---|---|---|")
     for noise in a.noise:
         for sd in a.sd:
             for name in a.rules:
-                h, w, m, lo, hi = study(name, noise, sd, a.draws, a.seed_base, a.budget, handover=a.handover)
+                h, w, m, lo, hi = study(name, noise, sd, a.draws, a.seed_base, a.budget, handover=a.handover,
+                                      pass_quantile=a.pass_quantile)
                 print(f"| {noise} | {sd} | {name} | {h} of {a.draws} | {w} | {m:.0f} | {lo:.0f}-{hi:.0f} |", flush=True)
     return 0
 

@@ -101,8 +101,9 @@ def test_a_budget_stop_carries_the_interval_its_reason_quotes():
     every run at the last setting), not only the last round's own seeds."""
     from demcal.calibrate.refine import Round
     rule = PooledLineRule(start=np.zeros(1), direction=np.ones(1), model_slope=8.0, target=TARGET,
-                          tolerance=2.0, max_runs=16, max_seeds=16)
-    # no usable slope (one setting), close to target, two rounds there: stays, then runs out of budget
+                          tolerance=2.0, max_runs=14, max_seeds=14)
+    # one setting, close to target, two rounds there: the interval does not fit and fewer runs are
+    # left than a round needs
     here = [Round(0.0, [36.0, 44.0, 30.0, 41.0, 33.0, 39.0]), Round(0.0, [38.0, 31.0, 45.0, 35.0, 40.0, 34.0])]
     d = rule.decide(here)
     assert d.action == NOT_CALIBRATED and d.reason.startswith(REASON_BUDGET), d.reason
@@ -117,3 +118,25 @@ def test_same_rounds_same_decision():
     assert [rule.decide(rounds[:k]) for k in range(len(rounds) + 1)] == \
            [rule.decide(rounds[:k]) for k in range(len(rounds) + 1)]
     assert isinstance(rule, RefinementRule)  # same geometry, same constructor
+
+
+def test_close_settings_pool_their_runs_and_far_settings_measure_the_slope():
+    """The model's slope is the line's prior: settings close together (their spread of the angle far
+    inside the seed noise) share one interval, about that of all their runs at one setting, where the
+    last setting's own runs alone would not pass; settings far apart measure the slope themselves."""
+    import math
+    from demcal.calibrate.refine import Round, t95
+    rng = np.random.default_rng(21)
+    rule = PooledLineRule(start=np.zeros(1), direction=np.ones(1), model_slope=20.0, target=TARGET, tolerance=2.0,
+                          max_runs=400, max_seeds=400)
+    true = lambda s: TARGET - 0.6 + 18.0 * s  # noqa: E731  (the 2026-12-21 YADE study: 36.2 deg at s = 0)
+    close = [Round(s, list(true(s) + rng.normal(0.0, 6.6, n))) for s, n in ((0.0, 40), (0.02, 16), (0.035, 16))]
+    line = rule.line(close, pivot=0.035)
+    mean, hw = line.predict(0.035)
+    own = t95(16) * math.sqrt(line.s2) / 4.0  # the last setting's 16 runs alone, at the same spread
+    assert hw < 0.62 * own  # 72 runs' worth of interval, not 16
+    everything = Round(0.035, [a for r in close for a in r.angles])
+    assert hw < 1.2 * everything.half_width  # the prior's slope uncertainty costs little this close
+    far = [Round(s, list(true(s) + rng.normal(0.0, 1.0, 12))) for s in (-0.5, 0.0, 0.5)]
+    b = float(rule.line(far, pivot=0.5).beta[1])
+    assert abs(b - 18.0) < 1.5, b  # the data's slope (18), not the prior's (20)
