@@ -226,6 +226,10 @@ calibration:
   first_seeds: 8
   max_seeds: 250
   seed_base: 5000
+  # every refine run counts: the interval is a line through all of them (the model's slope its
+  # prior), read at the last setting. On this study at tiny (2026-12-21) it calibrated after 68
+  # refine runs, where `one_setting` took 148 (docs/calibration.md, "The pooled-line rule")
+  rule: pooled_line
 
 verification:
   seeds: [3001, 3002, 3003, 3004, 3005]

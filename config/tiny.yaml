@@ -40,6 +40,9 @@ calibration:
   first_seeds: 6
   max_seeds: 30
   seed_base: 5000
+  # the CI study keeps the one-setting rule (its rounds, seeds and verdict are what
+  # tests/workflow/test_tiny_e2e.py checks); the default study uses pooled_line
+  rule: one_setting
 verification:
   seeds: [3001, 3002]
   bending:
