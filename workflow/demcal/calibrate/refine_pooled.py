@@ -68,6 +68,15 @@ def _pure_error(x: np.ndarray, y: np.ndarray) -> tuple[float, int]:
     return sse, len(y) - len(groups)
 
 
+def _posterior(x: np.ndarray, s2: float, b0: float, tau2: float, y: np.ndarray | None = None):
+    """(intercept, slope) posterior of a line through (x, y) at noise variance s2, the slope's prior
+    N(b0, tau2), the intercept's flat: its mean (None without y) and covariance."""
+    X = np.column_stack([np.ones_like(x), x])
+    cov = np.linalg.inv(X.T @ X / s2 + np.diag([0.0, 1.0 / tau2]))
+    beta = None if y is None else cov @ (X.T @ y / s2 + np.array([0.0, b0 / tau2]))
+    return beta, cov
+
+
 @dataclass
 class Line:
     """A line through the runs of `rounds` with a normal prior on its slope (mean b0, variance tau2),
@@ -80,32 +89,23 @@ class Line:
     tau2: float
     rounds: list[Round]
 
-    def _posterior(self, x: np.ndarray, y: np.ndarray | None = None):
-        X = np.column_stack([np.ones_like(x), x])
-        precision = X.T @ X / self.s2 + np.diag([0.0, 1.0 / self.tau2])
-        cov = np.linalg.inv(precision)
-        beta = None if y is None else cov @ (X.T @ y / self.s2 + np.array([0.0, self.b0 / self.tau2]))
-        return beta, cov
-
     @property
     def beta(self) -> np.ndarray:
-        return self._posterior(self.x, self.y)[0]
+        return _posterior(self.x, self.s2, self.b0, self.tau2, self.y)[0]
 
     @property
     def slope_sd(self) -> float:
-        return math.sqrt(self._posterior(self.x)[1][1, 1])
+        return math.sqrt(_posterior(self.x, self.s2, self.b0, self.tau2)[1][1, 1])
 
     def predict(self, s: float) -> tuple[float, float]:
         """(mean angle at s, its 95 % half-width)."""
-        beta, cov = self._posterior(self.x, self.y)
+        beta, cov = _posterior(self.x, self.s2, self.b0, self.tau2, self.y)
         v = np.array([1.0, s])
         return float(v @ beta), _tq(self.dof) * math.sqrt(max(float(v @ cov @ v), 0.0))
 
     def half_width_after(self, s: float, n: int, sd: float) -> float:
         """The 95 % half-width at s once n more runs are made at s, at a spread sd (its df grow with n)."""
-        x = np.concatenate([self.x, np.full(n, s)])
-        scaled = Line(x, np.zeros_like(x), sd ** 2, self.dof, self.b0, self.tau2, self.rounds)
-        _, cov = scaled._posterior(x)
+        _, cov = _posterior(np.concatenate([self.x, np.full(n, s)]), sd ** 2, self.b0, self.tau2)
         v = np.array([1.0, s])
         return _tq(self.dof + n) * math.sqrt(max(float(v @ cov @ v), 0.0))
 
