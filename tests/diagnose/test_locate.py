@@ -134,3 +134,20 @@ def test_a_near_call_is_named_with_the_replicates_that_would_decide_it():
     assert near in summary(rows)
     # nothing near: no sentence
     assert nearest_call([r for r in rows if r["segment"] != "force decay during the hold"]) is None
+
+
+def test_band_cut_on_all_profiles_treats_both_sides_alike():
+    """cut_on='all' cuts the bands on the mean of every profile, so swapping the sides swaps the
+    values exactly; the committed cut (simulated mean) does not (benchmarks/pile_band_exchange.py
+    measures both calibrated under exchange)."""
+    rng = np.random.default_rng(7)
+    a = [syn.profile(rng) for _ in range(4)]
+    b = [syn.profile(rng, crest_bias_m=-0.01) for _ in range(3)]
+    bands = ("toe", "lower flank", "upper flank", "crest")
+    for cut, same in (("all", True), ("simulated", False)):
+        ab = {s.name: s for s in pile_segments(a, b, cut_on=cut)}
+        ba = {s.name: s for s in pile_segments(b, a, cut_on=cut)}
+        swapped = all(np.allclose(ab[n].sim, ba[n].rec) and np.allclose(ab[n].rec, ba[n].sim) for n in bands)
+        assert swapped is same, cut
+    with pytest.raises(ValueError, match="cut_on"):
+        pile_segments(a, b, cut_on="recorded")

@@ -7,7 +7,13 @@ profile is centred on its area centroid (steadier than the apex, which wanders o
 lumpy top) and interpolated on a common signed-radius grid. Height bands come from the MEAN
 SIMULATED profile, so every profile is cut at the same radii: toe below TOE of the simulated
 height, lower flank TOE..MID, upper flank MID..CREST, crest above CREST. A band's statistic is the
-mean height over its grid points: a linear functional, hence independent across seeds.
+mean height over its grid points.
+
+The cut is made on one side's noise, which could favour that side; a cut on the mean of all
+profiles (`cut_on="all"`) cannot. Measured on 27 piles of one model at one setting
+(benchmarks/pile_band_exchange.py, 2,000 random splits, 6 or 3 simulated x 5 recorded): both cuts
+keep every pile segment's test at its nominal rate and any pile flag under Holm at 2.7-3.3 % (5 %
+allowed), so the committed cut stays (docs/diagnosis.md, "Which pile bands").
 """
 from __future__ import annotations
 
@@ -80,12 +86,16 @@ def overhang_fraction(p) -> float:
     return count / total if total else 0.0
 
 
-def pile_segments(sim_profiles, rec_profiles) -> list[Segment]:
+def pile_segments(sim_profiles, rec_profiles, *, cut_on: str = "simulated") -> list[Segment]:
+    """cut_on: 'simulated' (the rule: bands from the simulated mean) or 'all' (the mean of every
+    profile; benchmarks/pile_band_exchange.py measures both)."""
+    if cut_on not in ("all", "simulated"):
+        raise ValueError(f"cut_on={cut_on!r}: 'all' or 'simulated'")
     check_replicates(sim_profiles, rec_profiles, what="pile profile")
     extent = max(np.abs(_sorted(p)[0] - centroid(*_sorted(p))).max() for p in [*sim_profiles, *rec_profiles])
     grid = np.linspace(-extent, extent, PROFILE_GRID)
     sim, rec = heights_on_grid(sim_profiles, grid), heights_on_grid(rec_profiles, grid)
-    mean = sim.mean(axis=0)
+    mean = (sim if cut_on == "simulated" else np.vstack([sim, rec])).mean(axis=0)  # the band reference
     top = mean.max()
     covered = (sim > 0).any(axis=0) | (rec > 0).any(axis=0)
     frac = mean / top
