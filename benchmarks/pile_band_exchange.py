@@ -55,7 +55,9 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     a = ap.parse_args(argv)
     diag = sorted((a.bench / BASELINE).glob("seed_*"), key=lambda p: int(p.name[5:]))
-    diag = [str(p) for p in diag if (p / "result.json").is_file()]
+    # the shared seed set of the benchmark's diagnoses (101, 102, ...); other bases in that folder
+    # (a case diagnosed with its own --seed-base) are other draws
+    diag = [str(p) for p in diag if (p / "result.json").is_file() and int(p.name[5:]) < 1000]
     twins = {c: json.loads((a.bench / "truth" / f"{c}.json").read_text()) for c in NULLS}
     px = twins[NULLS[0]]["camera"]["mm_per_px"] * 1e-3
     twin_runs = [r for c in NULLS for r in twins[c]["runs"]["piles"]]
