@@ -5,6 +5,7 @@ truth kept apart), then `demcal diagnose` on its recordings folder, and a table 
     .venv/bin/python benchmarks/diagnosis_twins.py [--cases ID ...] [--out DIR] [--jobs 2] [--seeds 3]
     .venv/bin/python benchmarks/diagnosis_twins.py --list
     .venv/bin/python benchmarks/diagnosis_twins.py --table-only      # the table of the finished cases
+    .venv/bin/python benchmarks/diagnosis_twins.py --own-seeds ...   # each case its own diagnosis seeds
 
 Cases (CASES below): the six library mechanisms at two strengths each, three null twins (the
 baseline model through the same measurement) and effects outside the library (particle-wall
@@ -12,6 +13,14 @@ friction up, particle-wall adhesion up). A finished twin (its truth file) and a 
 reused, so the benchmark resumes where it stopped; every diagnosis shares one run cache
 (DIR/cache), so the baseline, its sensitivities and the signatures are paid once.
 The diagnosis never sees the truth: it gets the recordings folder only; the table joins them after.
+
+Diagnosis seeds: by default every case is diagnosed on the same seeds (101, 102, ...), so the
+baseline and the signatures are paid once, but every case is compared with ONE simulated draw and
+the cases are not independent checks (docs/diagnosis.md, "Which pile bands": that draw was an
+extreme one). `--own-seeds` diagnoses each case on seeds of its own (OWN_SEED_BASE + 100 x the
+twin's seed: apart from the twins' 20000 + 100 N block and the calibration's), into
+cases/CASE/diagnosis-own and table-own.{md,csv}: each case then pays its own baseline (~5 min on
+2 cores) and, when something is flagged, its own signatures.
 
 Sessions start on a bare machine, so what is dear is kept in the repository (--keep, default
 KEPT below): each finished case's twin (recordings folder, truth, times) and diagnosis outputs, and
@@ -42,6 +51,23 @@ PROFILE = "tiny"
 KEPT = ROOT / "docs" / "measurements" / "diagnosis-twins"  # committed twins, diagnoses and packed run cache
 ARCHIVE = "run_cache"  # demcal cache pack's folder: one tar.xz per setting
 DIAGNOSIS_FILES = ("diagnosis.json", "summary.txt")
+OWN_SEED_BASE = 30000
+
+
+class Draw:
+    """Which simulated seeds a case's diagnosis uses, and where its outputs go."""
+
+    def __init__(self, own: bool):
+        self.own = own
+        self.folder = "diagnosis-own" if own else "diagnosis"
+        self.table = "table-own" if own else "table"
+        self.prefix = "own_" if own else ""  # of the diagnosis' keys in times.json
+
+    def seed_args(self, case: str) -> list[str]:
+        return ["--seed-base", str(OWN_SEED_BASE + 100 * CASES[case][2])] if self.own else []
+
+
+SHARED = Draw(False)
 # cases whose twin runs are kept too (packed, ~0.8 MB each): benchmarks/corrupted_recordings.py
 # measures these twins again through other instruments, which needs the runs, not the recordings
 TWIN_RUNS_KEPT = ("hold_relaxation-0.8", "capillary_bridges-0.8")
@@ -111,16 +137,16 @@ def restore(kept: Path, out: Path, log) -> None:
         unpack(folder, out / "truth" / f"{folder.name}_work", log=log)
 
 
-def keep(case: str, out: Path, kept: Path, code_commit: str | None, log) -> None:
+def keep(case: str, out: Path, kept: Path, code_commit: str | None, log, draw: Draw = SHARED) -> None:
     """Copy a finished case into the kept folder and repack the shared run cache there."""
     from demcal.diagnose.run_archive import pack
     src, dst = out / "cases" / case, kept / "cases" / case
     if (src / "recordings").is_dir():
         shutil.copytree(src / "recordings", dst / "recordings", dirs_exist_ok=True)
     for name in DIAGNOSIS_FILES:
-        if (src / "diagnosis" / name).is_file():
-            (dst / "diagnosis").mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(src / "diagnosis" / name, dst / "diagnosis" / name)
+        if (src / draw.folder / name).is_file():
+            (dst / draw.folder).mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src / draw.folder / name, dst / draw.folder / name)
     if (src / "times.json").is_file():
         shutil.copyfile(src / "times.json", dst / "times.json")
     (kept / "truth").mkdir(parents=True, exist_ok=True)
@@ -135,10 +161,10 @@ def keep(case: str, out: Path, kept: Path, code_commit: str | None, log) -> None
         log(f"{case}: kept in {kept}; {m['runs']} runs packed in {kept / ARCHIVE}")
 
 
-def run_case(case: str, out: Path, jobs: int, seeds: int, log) -> dict:
+def run_case(case: str, out: Path, jobs: int, seeds: int, log, draw: Draw = SHARED) -> dict:
     mech, strength, seed = CASES[case]
     folder, truth = out / "cases" / case, out / "truth" / f"{case}.json"
-    rec, diag = folder / "recordings", folder / "diagnosis"
+    rec, diag = folder / "recordings", folder / draw.folder
     times = json.loads((folder / "times.json").read_text()) if (folder / "times.json").is_file() else {}
     failed = folder / "failed.json"
     if failed.is_file():
@@ -157,15 +183,15 @@ def run_case(case: str, out: Path, jobs: int, seeds: int, log) -> dict:
             return _failed(folder, "twin", str(exc), log)
     if not (diag / "diagnosis.json").is_file():
         try:
-            times["diagnosis_wall_s"], times["diagnosis_cpu_s"] = _timed(
+            times[draw.prefix + "diagnosis_wall_s"], times[draw.prefix + "diagnosis_cpu_s"] = _timed(
                 ["diagnose", "--recordings", str(rec), "--out", str(diag), "--config", str(CONFIG), "--profile",
                  PROFILE, "--levels", str(LEVELS), "--seeds", str(seeds), "--cache", str(out / "cache"), "--jobs",
-                 str(jobs)], log)
+                 str(jobs), *draw.seed_args(case)], log)
         except SystemExit as exc:
             return _failed(folder, "diagnosis", str(exc), log)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "times.json").write_text(json.dumps(times, indent=1))
-    return row(case, out)
+    return row(case, out, draw)
 
 
 def _failed(folder: Path, stage: str, error: str, log) -> None:
@@ -174,9 +200,9 @@ def _failed(folder: Path, stage: str, error: str, log) -> None:
     log(f"{folder.name}: the {stage} failed ({error}); its log is above; going on with the next case")
 
 
-def row(case: str, out: Path) -> dict | None:
+def row(case: str, out: Path, draw: Draw = SHARED) -> dict | None:
     folder = out / "cases" / case
-    path = folder / "diagnosis" / "diagnosis.json"
+    path = folder / draw.folder / "diagnosis.json"
     if (folder / "failed.json").is_file() and not path.is_file():
         f = json.loads((folder / "failed.json").read_text())
         mech, strength, _ = CASES[case]
@@ -202,7 +228,8 @@ def row(case: str, out: Path) -> dict | None:
             "located": "; ".join(f"{r['test']}: {r['segment']}" for r in d["located"]) or "-",
             "misfit_flagged_before": before, "misfit_flagged_after": after,
             "reduction": (1 - after / before) if after is not None and before > 0 else None,
-            **{k: times.get(k) for k in ("twin_wall_s", "twin_cpu_s", "diagnosis_wall_s", "diagnosis_cpu_s")},
+            **{k: times.get(k) for k in ("twin_wall_s", "twin_cpu_s")},
+            **{k: times.get(draw.prefix + k) for k in ("diagnosis_wall_s", "diagnosis_cpu_s")},
             "runs_simulated": d["runs"]["simulated"], "runs_cached": d["runs"]["cached"]}
 
 
@@ -230,12 +257,12 @@ def totals(rows: list[dict]) -> list[str]:
     ]
 
 
-def write_table(rows: list[dict], out: Path) -> str:
+def write_table(rows: list[dict], out: Path, draw: Draw = SHARED) -> str:
     import pandas as pd
     df = pd.DataFrame(rows, columns=COLUMNS)
-    df.to_csv(out / "table.csv", index=False, float_format="%.4g")
+    df.to_csv(out / f"{draw.table}.csv", index=False, float_format="%.4g")
     text = df.to_markdown(index=False, floatfmt=".3g") + "\n\n" + "\n".join(f"- {t}" for t in totals(rows)) + "\n"
-    (out / "table.md").write_text(text)
+    (out / f"{draw.table}.md").write_text(text)
     return text
 
 
@@ -245,6 +272,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "diagnosis_twins"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seeds", type=int, default=3, help="diagnosis seeds per setting (default 3)")
+    ap.add_argument("--own-seeds", action="store_true",
+                    help="diagnose each case on seeds of its own (module docstring); outputs diagnosis-own, table-own")
     ap.add_argument("--list", action="store_true", help="print the cases and exit")
     ap.add_argument("--table-only", action="store_true", help="table of the finished cases, no simulation")
     ap.add_argument("--keep", default=str(KEPT), help=f"committed folder to start from and add finished cases to "
@@ -260,6 +289,7 @@ def main(argv=None) -> int:
         return 0
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
+    draw = Draw(a.own_seeds)
 
     def log(msg):
         sys.stderr.write(f"diagnosis_twins: {msg}\n")
@@ -270,13 +300,13 @@ def main(argv=None) -> int:
         restore(kept, out, log)
     if not a.table_only:
         for case in a.cases or CASES:
-            run_case(case, out, a.jobs, a.seeds, log)
+            run_case(case, out, a.jobs, a.seeds, log, draw)
             if kept is not None and (out / "truth" / f"{case}.json").is_file():
-                keep(case, out, kept, a.code_commit, log)
-            print(write_table([r for c in CASES if (r := row(c, out))], out), flush=True)
-    text = write_table([r for c in CASES if (r := row(c, out))], out)
+                keep(case, out, kept, a.code_commit, log, draw)
+            print(write_table([r for c in CASES if (r := row(c, out, draw))], out, draw), flush=True)
+    text = write_table([r for c in CASES if (r := row(c, out, draw))], out, draw)
     if kept is not None and not a.table_only:
-        for name in ("table.md", "table.csv"):
+        for name in (f"{draw.table}.md", f"{draw.table}.csv"):
             shutil.copyfile(out / name, kept / name)
     print(text)
     return 0
