@@ -20,7 +20,8 @@ the cases are not independent checks (docs/diagnosis.md, "Which pile bands": tha
 extreme one). `--own-seeds` diagnoses each case on seeds of its own (OWN_SEED_BASE + 100 x the
 twin's seed: apart from the twins' 20000 + 100 N block and the calibration's), into
 cases/CASE/diagnosis-own and table-own.{md,csv}: each case then pays its own baseline (~5 min on
-2 cores) and, when something is flagged, its own signatures.
+2 cores) and, when something is flagged, its own signatures. `--seeds N` other than 3 writes
+beside the 3-seed outputs (cases/CASE/diagnosis[-own]-sN, table[-own]-sN).
 
 Sessions start on a bare machine, so what is dear is kept in the repository (--keep, default
 KEPT below): each finished case's twin (recordings folder, truth, times) and diagnosis outputs, and
@@ -57,11 +58,14 @@ OWN_SEED_BASE = 30000
 class Draw:
     """Which simulated seeds a case's diagnosis uses, and where its outputs go."""
 
-    def __init__(self, own: bool):
+    def __init__(self, own: bool, seeds: int = 3):
         self.own = own
-        self.folder = "diagnosis-own" if own else "diagnosis"
-        self.table = "table-own" if own else "table"
-        self.prefix = "own_" if own else ""  # of the diagnosis' keys in times.json
+        # 3 seeds (the first benchmark's) keep the plain names; other counts get their own folders, so
+        # a diagnosis with more seeds sits beside the 3-seed one instead of replacing it
+        tail = "" if seeds == 3 else f"-s{seeds}"
+        self.folder = ("diagnosis-own" if own else "diagnosis") + tail
+        self.table = ("table-own" if own else "table") + tail
+        self.prefix = ("own_" if own else "") + (f"s{seeds}_" if tail else "")  # of the diagnosis' keys in times.json
 
     def seed_args(self, case: str) -> list[str]:
         return ["--seed-base", str(OWN_SEED_BASE + 100 * CASES[case][2])] if self.own else []
@@ -147,8 +151,10 @@ def keep(case: str, out: Path, kept: Path, code_commit: str | None, log, draw: D
         if (src / draw.folder / name).is_file():
             (dst / draw.folder).mkdir(parents=True, exist_ok=True)
             shutil.copyfile(src / draw.folder / name, dst / draw.folder / name)
-    if (src / "times.json").is_file():
-        shutil.copyfile(src / "times.json", dst / "times.json")
+    if (src / "times.json").is_file():  # merged: the kept file may hold another draw's diagnosis times
+        times = json.loads((dst / "times.json").read_text()) if (dst / "times.json").is_file() else {}
+        times.update(json.loads((src / "times.json").read_text()))
+        (dst / "times.json").write_text(json.dumps(times, indent=1))
     (kept / "truth").mkdir(parents=True, exist_ok=True)
     shutil.copyfile(out / "truth" / f"{case}.json", kept / "truth" / f"{case}.json")
     work = VARIANTS[case][0] if case in VARIANTS else case  # a variant adds its runs to its base's
@@ -289,7 +295,7 @@ def main(argv=None) -> int:
         return 0
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    draw = Draw(a.own_seeds)
+    draw = Draw(a.own_seeds, a.seeds)
 
     def log(msg):
         sys.stderr.write(f"diagnosis_twins: {msg}\n")
