@@ -21,7 +21,9 @@ extreme one). `--own-seeds` diagnoses each case on seeds of its own (OWN_SEED_BA
 twin's seed: apart from the twins' 20000 + 100 N block and the calibration's), into
 cases/CASE/diagnosis-own and table-own.{md,csv}: each case then pays its own baseline (~5 min on
 2 cores) and, when something is flagged, its own signatures. `--seeds N` other than 3 writes
-beside the 3-seed outputs (cases/CASE/diagnosis[-own]-sN, table[-own]-sN).
+beside the 3-seed outputs (cases/CASE/diagnosis[-own]-sN, table[-own]-sN). `--mats 5` records
+every case with 5 mats instead of 3 (the twin's runs reused from its work folder, 2 mats added) as
+the case CASE-mats5, counted in tables ending -mats5.
 
 Sessions start on a bare machine, so what is dear is kept in the repository (--keep, default
 KEPT below): each finished case's twin (recordings folder, truth, times) and diagnosis outputs, and
@@ -58,13 +60,14 @@ OWN_SEED_BASE = 30000
 class Draw:
     """Which simulated seeds a case's diagnosis uses, and where its outputs go."""
 
-    def __init__(self, own: bool, seeds: int = 3):
+    def __init__(self, own: bool, seeds: int = 3, mats: int = 3):
         self.own = own
         # 3 seeds (the first benchmark's) keep the plain names; other counts get their own folders, so
         # a diagnosis with more seeds sits beside the 3-seed one instead of replacing it
         tail = "" if seeds == 3 else f"-s{seeds}"
         self.folder = ("diagnosis-own" if own else "diagnosis") + tail
-        self.table = ("table-own" if own else "table") + tail
+        self.table = ("table-own" if own else "table") + tail + ("" if mats == 3 else f"-mats{mats}")
+        self.mats = mats
         self.prefix = ("own_" if own else "") + (f"s{seeds}_" if tail else "")  # of the diagnosis' keys in times.json
 
     def seed_args(self, case: str) -> list[str]:
@@ -96,8 +99,27 @@ CASES = {
 # 3 + 3 values, not flagged among 25 tests; its diagnosis said 4-5 replicates a side would resolve
 # it (2026-12-21). Case id -> (base case, extra `demcal twin` options).
 VARIANTS = {"capillary_bridges-0.8-mats5": ("capillary_bridges-0.8", ["--mats", "5"])}
+LEGACY_VARIANTS = tuple(VARIANTS)  # listed (not counted) in the 3-mat tables, as before
+BASE_CASES = tuple(CASES)
+# `--mats 5`: the whole benchmark with 5 recorded mats (2026-12-22), every case (nulls included) as
+# its 5-mat variant, counted in its own tables (table*-mats5)
+for _base in BASE_CASES:
+    VARIANTS.setdefault(f"{_base}-mats5", (_base, ["--mats", "5"]))
 for _v, (_base, _) in VARIANTS.items():
     CASES[_v] = CASES[_base]
+
+
+def design_case(case: str, mats: int) -> str:
+    """The case id under a recording design: the base case for 3 mats, its variant otherwise."""
+    return case if mats == 3 or case in VARIANTS else f"{case}-mats{mats}"
+
+
+def table_cases(mats: int) -> tuple[list[str], set[str]]:
+    """(rows of a design's table, the rows its totals count)."""
+    if mats == 3:
+        return [*BASE_CASES, *LEGACY_VARIANTS], set(BASE_CASES)
+    rows = [design_case(c, mats) for c in BASE_CASES]
+    return rows, set(rows)
 COLUMNS = ["case", "true", "strength", "named", "verdict", "correct", "located", "misfit_flagged_before",
            "misfit_flagged_after", "reduction", "twin_wall_s", "twin_cpu_s", "diagnosis_wall_s", "diagnosis_cpu_s",
            "runs_simulated", "runs_cached"]
@@ -239,9 +261,10 @@ def row(case: str, out: Path, draw: Draw = SHARED) -> dict | None:
             "runs_simulated": d["runs"]["simulated"], "runs_cached": d["runs"]["cached"]}
 
 
-def totals(rows: list[dict]) -> list[str]:
-    variants = [r for r in rows if r["case"] in VARIANTS]
-    rows = [r for r in rows if r["case"] not in VARIANTS]
+def totals(rows: list[dict], counted: set[str] | None = None) -> list[str]:
+    counted = set(BASE_CASES) if counted is None else counted
+    variants = [r for r in rows if r["case"] not in counted]
+    rows = [r for r in rows if r["case"] in counted]
     inlib = [r for r in rows if r["true"] not in ("none",) and "outside" not in r["true"]]
     nulls = [r for r in rows if r["true"] == "none"]
     outside = [r for r in rows if "outside" in r["true"]]
@@ -263,11 +286,14 @@ def totals(rows: list[dict]) -> list[str]:
     ]
 
 
-def write_table(rows: list[dict], out: Path, draw: Draw = SHARED) -> str:
+def write_table(out: Path, draw: Draw = SHARED) -> str:
     import pandas as pd
+    cases, counted = table_cases(draw.mats)
+    rows = [r for c in cases if (r := row(c, out, draw))]
     df = pd.DataFrame(rows, columns=COLUMNS)
     df.to_csv(out / f"{draw.table}.csv", index=False, float_format="%.4g")
-    text = df.to_markdown(index=False, floatfmt=".3g") + "\n\n" + "\n".join(f"- {t}" for t in totals(rows)) + "\n"
+    text = (df.to_markdown(index=False, floatfmt=".3g") + "\n\n"
+            + "\n".join(f"- {t}" for t in totals(rows, counted)) + "\n")
     (out / f"{draw.table}.md").write_text(text)
     return text
 
@@ -278,6 +304,9 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "diagnosis_twins"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seeds", type=int, default=3, help="diagnosis seeds per setting (default 3)")
+    ap.add_argument("--mats", type=int, default=3, choices=[3, 5],
+                    help="recorded mats per case (default 3); 5 runs every case as its CASE-mats5 variant "
+                         "(the twin's runs reused, 2 mats added) into tables *-mats5")
     ap.add_argument("--own-seeds", action="store_true",
                     help="diagnose each case on seeds of its own (module docstring); outputs diagnosis-own, table-own")
     ap.add_argument("--list", action="store_true", help="print the cases and exit")
@@ -295,7 +324,7 @@ def main(argv=None) -> int:
         return 0
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    draw = Draw(a.own_seeds, a.seeds)
+    draw = Draw(a.own_seeds, a.seeds, a.mats)
 
     def log(msg):
         sys.stderr.write(f"diagnosis_twins: {msg}\n")
@@ -305,12 +334,12 @@ def main(argv=None) -> int:
     if kept is not None and not a.table_only:
         restore(kept, out, log)
     if not a.table_only:
-        for case in a.cases or CASES:
+        for case in [design_case(c, a.mats) for c in (a.cases or BASE_CASES)]:
             run_case(case, out, a.jobs, a.seeds, log, draw)
             if kept is not None and (out / "truth" / f"{case}.json").is_file():
                 keep(case, out, kept, a.code_commit, log, draw)
-            print(write_table([r for c in CASES if (r := row(c, out, draw))], out, draw), flush=True)
-    text = write_table([r for c in CASES if (r := row(c, out, draw))], out, draw)
+            print(write_table(out, draw), flush=True)
+    text = write_table(out, draw)
     if kept is not None and not a.table_only:
         for name in (f"{draw.table}.md", f"{draw.table}.csv"):
             shutil.copyfile(out / name, kept / name)
