@@ -1,0 +1,49 @@
+"""The twins benchmark's bookkeeping (no YADE): which cases a recording design counts, and that the
+totals count a design's own rows and nothing else. A 5-mat table that counted the 3-mat cases, or
+a 3-mat table that counted the 5-mat variants, would report an identification rate the recordings
+of that design did not earn."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+import diagnosis_twins as tw  # noqa: E402
+
+
+def _row(case: str, true: str, named: str | None, correct: bool) -> dict:
+    return {**dict.fromkeys(tw.COLUMNS), "case": case, "true": true, "named": named, "correct": correct,
+            "verdict": "named" if named else "no structural mismatch", "reduction": 0.9 if correct else None,
+            "diagnosis_cpu_s": 100.0}
+
+
+def test_design_case_names_the_variant_once():
+    assert tw.design_case("null-1", 3) == "null-1"
+    assert tw.design_case("null-1", 5) == "null-1-mats5"
+    assert tw.design_case("capillary_bridges-0.8-mats5", 5) == "capillary_bridges-0.8-mats5"
+    for case in tw.BASE_CASES:  # every base case has a 5-mat variant with its twin's mechanism and seed
+        assert tw.CASES[tw.design_case(case, 5)] == tw.CASES[case]
+        assert tw.VARIANTS[tw.design_case(case, 5)] == (case, ["--mats", "5"])
+
+
+def test_each_design_counts_its_own_rows():
+    rows3, counted3 = tw.table_cases(3)
+    rows5, counted5 = tw.table_cases(5)
+    assert counted3 == set(tw.BASE_CASES) and not counted3 & counted5
+    assert counted5 == {f"{c}-mats5" for c in tw.BASE_CASES} and set(rows5) == counted5
+    assert "capillary_bridges-0.8-mats5" in rows3 and "capillary_bridges-0.8-mats5" not in counted3
+
+
+def test_totals_count_only_the_designs_cases():
+    rows = [_row("null-1-mats5", "none", None, True),
+            _row("agglomerates-0.5-mats5", "agglomerates", "agglomerates", True),
+            _row("capillary_bridges-0.8-mats5", "capillary_bridges", None, False),
+            _row("agglomerates-0.5", "agglomerates", None, False)]  # a 3-mat row: not this design's
+    text = "\n".join(tw.totals(rows, tw.table_cases(5)[1]))
+    assert "identification: 1 of 2 concealed in-library cases named right" in text
+    assert "false claims on null cases: 0 of 1" in text
+    assert "flagged misfit at least halved after the refit: 1 of 1" in text
+    assert "agglomerates-0.5 -> no structural mismatch" in text  # listed as not counted
+    text3 = "\n".join(tw.totals(rows, tw.table_cases(3)[1]))
+    assert "identification: 0 of 1 concealed" in text3
