@@ -141,7 +141,7 @@ def _timed(argv: list[str], log) -> tuple[float, float]:
     return time.time() - t0, _children_cpu() - c0
 
 
-def restore(kept: Path, out: Path, log) -> None:
+def restore(kept: Path, out: Path, log, cache: bool = True) -> None:
     """Start OUT from the kept folder: the twins (never made twice) and the packed run cache."""
     from demcal.diagnose.run_archive import unpack
     for truth in sorted((kept / "truth").glob("*.json")):
@@ -157,13 +157,14 @@ def restore(kept: Path, out: Path, log) -> None:
         (out / "truth").mkdir(parents=True, exist_ok=True)
         shutil.copyfile(truth, out / "truth" / truth.name)  # last: marks the twin finished
         log(f"{case}: twin restored from {kept}")
-    if (kept / ARCHIVE).is_dir():
+    if cache and (kept / ARCHIVE).is_dir():
         unpack(kept / ARCHIVE, out / "cache", log=log)
     for folder in sorted((kept / "twin_runs").glob("*")):
         unpack(folder, out / "truth" / f"{folder.name}_work", log=log)
 
 
-def keep(case: str, out: Path, kept: Path, code_commit: str | None, log, draw: Draw = SHARED) -> None:
+def keep(case: str, out: Path, kept: Path, code_commit: str | None, log, draw: Draw = SHARED,
+         cache: bool = True) -> None:
     """Copy a finished case into the kept folder and repack the shared run cache there."""
     from demcal.diagnose.run_archive import pack
     src, dst = out / "cases" / case, kept / "cases" / case
@@ -183,13 +184,13 @@ def keep(case: str, out: Path, kept: Path, code_commit: str | None, log, draw: D
     if work in TWIN_RUNS_KEPT and (out / "truth" / f"{work}_work").is_dir():
         pack(out / "truth" / f"{work}_work", kept / "twin_runs" / work, code_commit=code_commit, repo=ROOT,
              note=f"demcal twin's runs of {work}")
-    if (out / "cache").is_dir():
+    if cache and (out / "cache").is_dir():
         m = pack(out / "cache", kept / ARCHIVE, code_commit=code_commit, repo=ROOT,
                  note="benchmarks/diagnosis_twins.py shared cache (tiny, config/config.yaml at the 2026-12-16 levels)")
         log(f"{case}: kept in {kept}; {m['runs']} runs packed in {kept / ARCHIVE}")
 
 
-def run_case(case: str, out: Path, jobs: int, seeds: int, log, draw: Draw = SHARED) -> dict:
+def run_case(case: str, out: Path, jobs: int, seeds: int, log, draw: Draw = SHARED, diagnose: bool = True) -> dict:
     mech, strength, seed = CASES[case]
     folder, truth = out / "cases" / case, out / "truth" / f"{case}.json"
     rec, diag = folder / "recordings", folder / draw.folder
@@ -209,6 +210,10 @@ def run_case(case: str, out: Path, jobs: int, seeds: int, log, draw: Draw = SHAR
             times["twin_wall_s"], times["twin_cpu_s"] = _timed(argv, log)
         except SystemExit as exc:  # one case failing does not stop the others: the table says it
             return _failed(folder, "twin", str(exc), log)
+    if not diagnose:
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "times.json").write_text(json.dumps(times, indent=1))
+        return None
     if not (diag / "diagnosis.json").is_file():
         try:
             times[draw.prefix + "diagnosis_wall_s"], times[draw.prefix + "diagnosis_cpu_s"] = _timed(
@@ -309,6 +314,9 @@ def main(argv=None) -> int:
                          "(the twin's runs reused, 2 mats added) into tables *-mats5")
     ap.add_argument("--own-seeds", action="store_true",
                     help="diagnose each case on seeds of its own (module docstring); outputs diagnosis-own, table-own")
+    ap.add_argument("--twins-only", action="store_true",
+                    help="make (and keep) the cases' twins, no diagnosis; the shared run cache is neither "
+                         "unpacked nor repacked, so it can run beside a diagnosing run of the benchmark")
     ap.add_argument("--list", action="store_true", help="print the cases and exit")
     ap.add_argument("--table-only", action="store_true", help="table of the finished cases, no simulation")
     ap.add_argument("--keep", default=str(KEPT), help=f"committed folder to start from and add finished cases to "
@@ -332,12 +340,12 @@ def main(argv=None) -> int:
 
     kept = None if a.no_keep else Path(a.keep)
     if kept is not None and not a.table_only:
-        restore(kept, out, log)
+        restore(kept, out, log, cache=not a.twins_only)
     if not a.table_only:
         for case in [design_case(c, a.mats) for c in (a.cases or BASE_CASES)]:
-            run_case(case, out, a.jobs, a.seeds, log, draw)
+            run_case(case, out, a.jobs, a.seeds, log, draw, diagnose=not a.twins_only)
             if kept is not None and (out / "truth" / f"{case}.json").is_file():
-                keep(case, out, kept, a.code_commit, log, draw)
+                keep(case, out, kept, a.code_commit, log, draw, cache=not a.twins_only)
             print(write_table(out, draw), flush=True)
     text = write_table(out, draw)
     if kept is not None and not a.table_only:
