@@ -71,6 +71,9 @@ def main(argv=None) -> int:
     print(f"shift expensive - cheap: {d.mean():+.2f} deg, se {d.std(ddof=1) / np.sqrt(n):.2f}")
     print(f"Pearson rho {r:.3f}, 95 % interval (Fisher z) [{lo:.3f}, {hi:.3f}]; Spearman {rs.statistic:.3f} "
           f"(p {rs.pvalue:.3f})")
+    loo = [float(np.corrcoef(np.delete(c, i), np.delete(e, i))[0, 1]) for i in range(n)]
+    print(f"leaving one seed out: rho {min(loo):.3f} (without seed {seeds[int(np.argmin(loo))]}) to {max(loo):.3f} "
+          f"(without seed {seeds[int(np.argmax(loo))]})")
     print("expensive seeds a control variate needs, as a fraction of plain averaging (rho at its estimate "
           "and its interval ends):")
     r2_lo = 0.0 if lo < 0 < hi else min(lo * lo, hi * hi)  # rho^2 over the interval of rho
