@@ -338,6 +338,16 @@ def main(argv=None) -> int:
         sys.stderr.write(f"diagnosis_twins: {msg}\n")
         sys.stderr.flush()
 
+    if not a.table_only:
+        # before any case or the kept folder is touched: without YADE every case would fail one by
+        # one and the kept tables be rewritten with failures (seen 2026-12-24 on a bare machine)
+        from demcal.errors import UserError
+        from demcal.sim.yade_runner import yade_pythonpath
+        try:
+            yade_pythonpath()
+        except UserError as e:
+            log(f"error: {e}")
+            return 2
     kept = None if a.no_keep else Path(a.keep)
     if kept is not None and not a.table_only:
         restore(kept, out, log, cache=not a.twins_only)
