@@ -214,17 +214,35 @@ def run_case(case: str, out: Path, jobs: int, seeds: int, log, draw: Draw = SHAR
         folder.mkdir(parents=True, exist_ok=True)
         (folder / "times.json").write_text(json.dumps(times, indent=1))
         return None
+    stale = _made_under_another_rule(diag / "diagnosis.json")
+    if stale:  # a locate rule change can change the verdict: the diagnosis again, on its cached runs
+        log(f"{case}: its {draw.folder} was made under another locate rule ({stale}); diagnosing again")
+        shutil.rmtree(diag)
     if not (diag / "diagnosis.json").is_file():
+        before = [times.get(draw.prefix + k, 0.0) if stale else 0.0 for k in ("diagnosis_wall_s", "diagnosis_cpu_s")]
         try:
-            times[draw.prefix + "diagnosis_wall_s"], times[draw.prefix + "diagnosis_cpu_s"] = _timed(
+            # after a rule change the time is the sum of both diagnoses: the second one is warm
+            # with the first one's runs, so alone it would understate what the verdict cost
+            wall, cpu = _timed(
                 ["diagnose", "--recordings", str(rec), "--out", str(diag), "--config", str(CONFIG), "--profile",
                  PROFILE, "--levels", str(LEVELS), "--seeds", str(seeds), "--cache", str(out / "cache"), "--jobs",
                  str(jobs), *draw.seed_args(case)], log)
+            times[draw.prefix + "diagnosis_wall_s"] = before[0] + wall
+            times[draw.prefix + "diagnosis_cpu_s"] = before[1] + cpu
         except SystemExit as exc:
             return _failed(folder, "diagnosis", str(exc), log)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "times.json").write_text(json.dumps(times, indent=1))
     return row(case, out, draw)
+
+
+def _made_under_another_rule(path: Path) -> str | None:
+    """The locate rule a finished diagnosis was made under, when it is not the current one."""
+    from demcal.diagnose.locate import RULE
+    if not path.is_file():
+        return None
+    made = json.loads(path.read_text()).get("locate_rule", "Holm over every test, until 2026-12-24")
+    return None if made == RULE else made
 
 
 def _failed(folder: Path, stage: str, error: str, log) -> None:

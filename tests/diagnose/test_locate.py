@@ -151,3 +151,55 @@ def test_band_cut_on_all_profiles_treats_both_sides_alike():
         assert swapped is same, cut
     with pytest.raises(ValueError, match="cut_on"):
         pile_segments(a, b, cut_on="recorded")
+
+
+def test_the_family_is_the_tests_that_can_reach_significance():
+    """Tarone (1990): a runs test on n points cannot go below 2 / C(n, n // 2); where that is above
+    alpha / k it is left out of the family of k, so it no longer tightens every other threshold."""
+    from math import comb
+
+    from demcal.diagnose.locate import smallest_attainable_p, testable
+    assert smallest_attainable_p({"test_kind": RUNS, "n_points": 6}) == pytest.approx(0.1)
+    assert smallest_attainable_p({"test_kind": RUNS, "n_points": 8}) == pytest.approx(2 / 70)
+    assert smallest_attainable_p({"test_kind": RUNS, "n_points": 1}) == 1.0
+    assert smallest_attainable_p({"test_kind": RESIDUAL}) == 0.0
+    # the benchmark's shape at tiny: 16 continuous tests, 9 runs tests on 4-8 points
+    floors = [0.0] * 16 + [2 / comb(n, n // 2) for n in (4, 5, 6, 6, 7, 8, 8, 5, 4)]
+    inside = testable(floors, 0.05)
+    assert inside[:16].all() and not inside[16:].any()
+    # a runs test on 14 points (smallest p 0.0006) can reach 0.05 / 17 and stays in
+    inside = testable([0.0] * 16 + [2 / comb(14, 7)], 0.05)
+    assert inside.all()
+    # k is the smallest count that holds: 3 tests whose floor 0.02 clears 0.05 / 2 but not 0.05 / 3
+    assert testable([0.02, 0.02, 0.02], 0.05).sum() == 0
+    assert testable([0.0, 0.02], 0.05).all()
+
+
+def test_a_difference_hidden_by_unreachable_runs_tests_is_found():
+    """A hold decay at raw p 0.0025 among 16 continuous tests and 9 runs tests on 6 points (which
+    can never go below p 0.1): flagged now (0.0025 < 0.05 / 16); Holm over all 25 (the rule until
+    2026-12-24) would not have flagged it (0.0025 x 25 > 0.05)."""
+    from scipy.optimize import brentq
+    from statsmodels.stats.multitest import multipletests
+
+    from demcal.diagnose.locate import smallest_attainable_p
+    from demcal.diagnose.noise import standardised_residual
+    from demcal.diagnose.segments import Segment
+    sim = np.array([-1.0, -0.5, 0.0, 0.0, 0.5, 1.0])
+    rec0 = np.array([-1.0, 0.0, 1.0])
+    shift = brentq(lambda d: standardised_residual(sim, rec0 + d).p_value - 0.0025, 0.1, 20.0)
+    segs = [Segment("compression", "hold decay", "x", "1", sim, rec0 + shift)]
+    segs += [Segment("pile", f"scalar {i}", "x", "1", sim, rec0) for i in range(6)]  # agree exactly
+    rng = np.random.default_rng(7)
+    for i in range(9):  # curve segments: level agrees, 6 independent points for the runs test
+        segs.append(Segment("bending", f"curve {i}", "x", "1", sim, rec0,
+                            sim_curve=rng.normal(0, 1, (6, 6)), rec_curve=rng.normal(0, 1, (3, 6))))
+    rows = locate(segs)
+    assert sum(r["test_kind"] == RUNS for r in rows) == 9 and len(rows) == 25
+    assert {r["segment"] for r in rows if r["flagged"]} == {"hold decay"}
+    runs = [r for r in rows if r["test_kind"] == RUNS]
+    assert all(not r["in_family"] and np.isnan(r["p_adjusted"]) for r in runs)
+    assert all(smallest_attainable_p(r) >= 0.05 / 16 for r in runs)
+    assert "16 tests" in rows[0]["correction"] and "9 runs test(s) left out" in rows[0]["correction"]
+    everything = np.array([r["p_value"] for r in rows])
+    assert not multipletests(everything, alpha=0.05, method="holm")[0].any()

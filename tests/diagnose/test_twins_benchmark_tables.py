@@ -47,3 +47,17 @@ def test_totals_count_only_the_designs_cases():
     assert "agglomerates-0.5 -> no structural mismatch" in text  # listed as not counted
     text3 = "\n".join(tw.totals(rows, tw.table_cases(3)[1]))
     assert "identification: 0 of 1 concealed" in text3
+
+
+def test_a_diagnosis_made_under_another_locate_rule_is_made_again(tmp_path):
+    """A verdict from before a locate rule change would otherwise be counted as if made under the
+    current rule (2026-12-24: Tarone's family replaced Holm over every test)."""
+    import json
+
+    from demcal.diagnose.locate import RULE
+    path = tmp_path / "diagnosis.json"
+    assert tw._made_under_another_rule(path) is None  # not made yet: simply made
+    path.write_text(json.dumps({"verdict": "no structural mismatch"}))  # before the rule was recorded
+    assert "until 2026-12-24" in tw._made_under_another_rule(path)
+    path.write_text(json.dumps({"verdict": "no structural mismatch", "locate_rule": RULE}))
+    assert tw._made_under_another_rule(path) is None

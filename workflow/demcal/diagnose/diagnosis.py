@@ -29,6 +29,7 @@ from scipy import stats
 
 from demcal.diagnose import evidence as ev
 from demcal.diagnose import signatures as sg
+from demcal.diagnose.locate import RULE as LOCATE_RULE
 from demcal.errors import UserError
 from demcal.files import write_json_atomic
 
@@ -406,7 +407,7 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
               "recordings": str(s.rec.folder), "recorded": s.rec.what(), "config": str(s.config),
               "profile": s.profile, "levels": s.levels, "levels_file": str(o.levels), "seeds": s.seeds,
               "baseline_parameters": [p.name for p in s.params], "library": s.mechanisms,
-              "cache": str(s.cache)}
+              "cache": str(s.cache), "locate_rule": LOCATE_RULE}
     after = None
     if o.locate_only or not located:
         result["verdict"] = "located only" if o.locate_only else "no structural mismatch"

@@ -6,10 +6,21 @@ whole?) and, where the segment is a stretch of curve, the runs test (demcal.diag
 its shape off?). The correction (Holm by default: family-wise error at alpha; 'fdr_bh' for
 Benjamini-Hochberg) runs over all of them together, so the chance that pure noise flags anything
 at all stays at alpha however many segments there are. statsmodels does the correction.
+
+The family is the tests that can reach significance in it (Tarone 1990, Biometrics 46: 515-522):
+a runs test on n thinned points cannot give a p below 2 / C(n, n // 2) (the two-run arrangement),
+0.1 at 6 points, 0.029 at 8, and a test that cannot be rejected at alpha / k in a family of k only
+makes every other test's threshold stricter. So k is the smallest count for which no more than k
+tests can reach alpha / k, and the correction runs over those (until 2026-12-24 it ran over all:
+at `tiny` the 9 runs tests of a full recording, thinned to 3-8 points, could never be flagged and
+still made the first of the 25 clear p < 0.002 instead of 0.003 among 16). The smallest
+attainable p depends on the point count only, which the thinning sets from the replicates' own
+scatter, not from the recorded-minus-simulated difference the tests judge.
 """
 from __future__ import annotations
 
 import math
+from math import comb
 
 import numpy as np
 from statsmodels.stats.multitest import multipletests
@@ -19,6 +30,9 @@ from demcal.diagnose.runs import MIN_RUN_POINTS, thinned_runs_test
 from demcal.diagnose.segments import Segment
 
 RESIDUAL, RUNS = "standardised residual", "runs test"
+# which family the correction runs over; recorded in diagnosis.json so that a result made under
+# another rule is recognised (benchmarks/diagnosis_twins.py reruns those)
+RULE = "correction over the tests that can reach significance (Tarone), since 2026-12-24"
 
 
 def scalar_segment(test: str, name: str, words: str, unit: str, sim_values, measured) -> Segment:
@@ -51,20 +65,50 @@ def _rows(seg: Segment) -> list[dict]:
     return rows
 
 
+def smallest_attainable_p(row: dict) -> float:
+    """The smallest p this test could give whatever the data: 0 for a continuous statistic, the
+    two-run arrangement's probability for a runs test on n points (at best n // 2 signs of one kind)."""
+    if row["test_kind"] != RUNS:
+        return 0.0
+    n = int(row.get("n_points") or 0)
+    return 1.0 if n < 2 else min(1.0, 2.0 / comb(n, n // 2))
+
+
+def testable(floors, alpha: float) -> np.ndarray:
+    """Tarone's family: mask of the tests with smallest attainable p <= alpha / k, k the smallest
+    count for which at most k tests qualify."""
+    floors = np.asarray(floors, float)
+    for k in range(1, floors.size + 1):
+        inside = floors <= alpha / k
+        if inside.sum() <= k:
+            return inside
+    return np.zeros(floors.size, bool)
+
+
 def locate(segments: list[Segment], *, alpha: float = 0.05, method: str = "holm") -> list[dict]:
     """One row per test: test, segment, test_kind, statistic, p_value, p_adjusted, flagged,
-    direction (and the numbers behind them)."""
+    direction (and the numbers behind them); in_family False (p_adjusted NaN) for a test that
+    cannot reach significance among the others (module docstring)."""
     rows = [r for seg in segments for r in _rows(seg)]
     p = np.array([r["p_value"] for r in rows], float)
-    ok = np.isfinite(p)
+    finite = np.isfinite(p)
+    floors = np.array([smallest_attainable_p(r) for r in rows], float)
+    ok = np.zeros(p.size, bool)
+    ok[finite] = testable(floors[finite], alpha)
     adjusted = np.full(p.size, math.nan)
     flagged = np.zeros(p.size, bool)
     if ok.any():
         flagged[ok], adjusted[ok], _, _ = multipletests(p[ok], alpha=alpha, method=method)
-    for r, pa, fl in zip(rows, adjusted, flagged):
+    left_out = int((finite & ~ok).sum())
+    family = (f"{method}, {int(ok.sum())} tests, alpha {alpha:g}" +
+              (f"; {left_out} runs test(s) left out: too few points to reach significance among them (Tarone)"
+               if left_out else ""))
+    for r, pa, fl, inside, floor in zip(rows, adjusted, flagged, ok, floors):
         r["p_adjusted"] = float(pa)
         r["flagged"] = bool(fl)
-        r["correction"] = f"{method}, {int(ok.sum())} tests, alpha {alpha:g}"
+        r["in_family"] = bool(inside)
+        r["smallest_attainable_p"] = float(floor)
+        r["correction"] = family
     return rows
 
 
@@ -111,7 +155,7 @@ def nearest_call(rows: list[dict], alpha: float = 0.05) -> str | None:
     if not cands:
         return None
     r = min(cands, key=lambda x: x["p_value"])
-    k = int(sum(math.isfinite(x.get("p_value", math.nan)) for x in rows))
+    k = int(sum(bool(x.get("in_family", math.isfinite(x.get("p_value", math.nan)))) for x in rows))
     n = replicates_to_resolve(r, k, alpha)
     plan = (f"with its means and spreads as they are, {n} recorded replicates and {n} simulated seeds would put it "
             f"beyond the noise" if n else "more than 30 replicates a side would be needed to resolve it")
