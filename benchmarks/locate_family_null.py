@@ -58,7 +58,7 @@ def main(argv=None) -> int:
         def share(x):
             lo, hi = stats.beta.ppf([0.025, 0.975], [x, x + 1], [a.draws - x + 1, a.draws - x])
             return f"{x / a.draws:6.3f} [{np.nan_to_num(lo):.3f}, {hi:.3f}]"
-        print(f"{m}x{k:>6} {np.median(n_all):6.0f} {np.median(n_fam):7.0f} {share(old):>26} {share(new):>26}", flush=True)
+        print(f"{size:>8} {np.median(n_all):6.0f} {np.median(n_fam):7.0f} {share(old):>26} {share(new):>26}", flush=True)
     return 0
 
 
