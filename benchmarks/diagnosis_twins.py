@@ -157,10 +157,29 @@ def restore(kept: Path, out: Path, log, cache: bool = True) -> None:
         (out / "truth").mkdir(parents=True, exist_ok=True)
         shutil.copyfile(truth, out / "truth" / truth.name)  # last: marks the twin finished
         log(f"{case}: twin restored from {kept}")
+    _restore_diagnoses(kept, out)
     if cache and (kept / ARCHIVE).is_dir():
         unpack(kept / ARCHIVE, out / "cache", log=log)
     for folder in sorted((kept / "twin_runs").glob("*")):
         unpack(folder, out / "truth" / f"{folder.name}_work", log=log)
+
+
+def _restore_diagnoses(kept: Path, out: Path) -> None:
+    """The kept diagnoses and their times, where OUT has none: a finished one is then not made
+    again, and one made under an older locate rule is made again with its first time counted
+    (run_case); without them every kept verdict would be re-made as if new, timed warm."""
+    for src in sorted((kept / "cases").glob("*")):
+        dst = out / "cases" / src.name
+        if not (dst / "recordings").is_dir():
+            continue  # its twin was not restored (or not finished): nothing to diagnose yet
+        for folder in sorted(src.glob("diagnosis*")):
+            if folder.is_dir() and not (dst / folder.name).exists():
+                shutil.copytree(folder, dst / folder.name)
+        if (src / "times.json").is_file():
+            times = json.loads((dst / "times.json").read_text()) if (dst / "times.json").is_file() else {}
+            for k, v in json.loads((src / "times.json").read_text()).items():
+                times.setdefault(k, v)
+            (dst / "times.json").write_text(json.dumps(times, indent=1))
 
 
 def keep(case: str, out: Path, kept: Path, code_commit: str | None, log, draw: Draw = SHARED,

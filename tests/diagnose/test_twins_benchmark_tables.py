@@ -61,3 +61,25 @@ def test_a_diagnosis_made_under_another_locate_rule_is_made_again(tmp_path):
     assert "until 2026-12-24" in tw._made_under_another_rule(path)
     path.write_text(json.dumps({"verdict": "no structural mismatch", "locate_rule": RULE}))
     assert tw._made_under_another_rule(path) is None
+
+
+def test_kept_diagnoses_come_back_with_their_times_and_never_over_newer_ones(tmp_path):
+    import json
+    kept, out = tmp_path / "kept", tmp_path / "out"
+    for case in ("a", "b"):
+        (kept / "cases" / case / "diagnosis-own").mkdir(parents=True)
+        (kept / "cases" / case / "diagnosis-own" / "diagnosis.json").write_text(json.dumps({"verdict": "kept"}))
+        (kept / "cases" / case / "times.json").write_text(json.dumps({"twin_wall_s": 9.0, "own_diagnosis_wall_s": 300.0}))
+        (out / "cases" / case / "recordings").mkdir(parents=True)
+        (out / "cases" / case / "times.json").write_text(json.dumps({"twin_wall_s": 9.0}))
+    (out / "cases" / "b" / "diagnosis-own").mkdir()  # b was diagnosed again here: that one stays
+    (out / "cases" / "b" / "diagnosis-own" / "diagnosis.json").write_text(json.dumps({"verdict": "new"}))
+    (out / "cases" / "b" / "times.json").write_text(json.dumps({"twin_wall_s": 9.0, "own_diagnosis_wall_s": 30.0}))
+    (kept / "cases" / "c" / "diagnosis-own").mkdir(parents=True)  # no twin in OUT: left alone
+    tw._restore_diagnoses(kept, out)
+    read = lambda c, f: json.loads((out / "cases" / c / f).read_text())  # noqa: E731
+    assert read("a", "diagnosis-own/diagnosis.json")["verdict"] == "kept"
+    assert read("a", "times.json")["own_diagnosis_wall_s"] == 300.0
+    assert read("b", "diagnosis-own/diagnosis.json")["verdict"] == "new"
+    assert read("b", "times.json")["own_diagnosis_wall_s"] == 30.0
+    assert not (out / "cases" / "c").exists()
