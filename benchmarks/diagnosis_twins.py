@@ -294,7 +294,9 @@ def row(case: str, out: Path, draw: Draw = SHARED) -> dict | None:
     before = d["fit_before"]["flagged"]
     after = (d.get("fit_after") or {}).get("flagged")
     return {"case": case, "true": true + (" (outside the library)" if truth.get("outside_library") else ""),
-            "strength": truth["strength"], "named": d["mechanism"], "verdict": d["verdict"], "correct": correct,
+            "strength": truth["strength"], "named": d["mechanism"], "correct": correct,
+            # a verdict the current locate rule has not remade yet says so (its rule changed 2026-12-24)
+            "verdict": d["verdict"] + (" (Holm over every test)" if _made_under_another_rule(path) else ""),
             "located": "; ".join(f"{r['test']}: {r['segment']}" for r in d["located"]) or "-",
             "misfit_flagged_before": before, "misfit_flagged_after": after,
             "reduction": (1 - after / before) if after is not None and before > 0 else None,
