@@ -20,7 +20,6 @@ scatter, not from the recorded-minus-simulated difference the tests judge.
 from __future__ import annotations
 
 import math
-from math import comb
 
 import numpy as np
 from statsmodels.stats.multitest import multipletests
@@ -71,7 +70,7 @@ def smallest_attainable_p(row: dict) -> float:
     if row["test_kind"] != RUNS:
         return 0.0
     n = int(row.get("n_points") or 0)
-    return 1.0 if n < 2 else min(1.0, 2.0 / comb(n, n // 2))
+    return 1.0 if n < 2 else min(1.0, 2.0 / math.comb(n, n // 2))
 
 
 def testable(floors, alpha: float) -> np.ndarray:
