@@ -54,6 +54,37 @@ def test_at_2_deg_the_search_reaches_a_truly_on_target_setting_within_25_runs_in
     assert hits >= 7, hits
 
 
+def test_a_bump_emulator_hands_over_along_the_runs_own_slope():
+    """The CI sequential study's start (2026-12-24, tests/workflow/sequential_tiny.yaml on this
+    machine: 2 settings x 2 seeds, X9 in [0.4, 0.7], X10 in [0.3, 0.7]) fits X10's length scale at
+    its lower bound: the mean is a bump on each setting, its gradient 0 at the hit point, and the
+    hand-over used to fail ("flat at the hit point"). It now follows the plane through the emulator's
+    means at the settings: the direction from the low setting to the high one, the secant slope."""
+    bounds = [[0.4, 0.7], [0.3, 0.7]]
+    lo, hi = [0.53546948665753, 0.366774782538414], [0.6551756401546299, 0.6725464019924402]
+    history = [{"setting": hi, "seed": 7001, "value": 57.96866678515878},
+               {"setting": hi, "seed": 7002, "value": 61.64321966762673},
+               {"setting": lo, "seed": 7003, "value": 36.342546866575724},
+               {"setting": lo, "seed": 7004, "value": 33.94518550810039}]
+    em = fit_emulator(history, bounds, seed=0)
+    start = em.replicates.settings[1]
+    assert np.linalg.norm(em.gradient(start)) < 1e-6  # the case: a flat mean at the hit point
+    line = handover(em, start)
+    dx = em.replicates.settings[0] - em.replicates.settings[1]
+    assert np.allclose(line["direction"], dx / np.linalg.norm(dx))
+    means = em.predict(em.replicates.settings)[0]  # the emulator's means there (near the runs': sd 1.5)
+    assert math.isclose(line["model_slope"], (means[0] - means[1]) / np.linalg.norm(dx))
+    assert abs(means[0] - np.mean([57.96866678515878, 61.64321966762673])) < 1.0
+
+
+def test_runs_with_one_mean_give_no_hand_over_line():
+    history = [{"setting": s, "seed": k, "value": v} for k, (s, v) in
+               enumerate([([0.5, 0.5], 40.0), ([0.5, 0.5], 42.0), ([0.6, 0.4], 41.0), ([0.6, 0.4], 41.0)])]
+    em = fit_emulator(history, [[0.4, 0.7], [0.3, 0.7]], seed=0)
+    with pytest.raises(UserError, match="flat"):
+        handover(em, em.replicates.settings[0])
+
+
 def test_the_hand_over_point_verifies_in_the_refine_stage():
     """The stop rule's point and the emulator's gradient there start the existing RefinementRule,
     whose criterion (the 95 % interval of its own mean inside target +- tolerance) says calibrated."""

@@ -39,12 +39,13 @@ def cmd(workdir, *args):
 def test_killed_sequential_calibration_resumes_from_its_last_finished_round(tmp_path):
     wd = tmp_path
     seq = wd / "results" / "sequential"
-    proc = subprocess.Popen(cmd(wd, "-j2"), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    log = wd / "first_try.log"  # snakemake's own output: the assertion shows its tail
+    with open(log, "w") as fh:
+        proc = subprocess.Popen(cmd(wd, "-j2"), stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
     t0 = time.time()
     # decision 1 exists once round 0's 4 runs are in; round 1's runs start right after it
     while not (seq / "decisions" / "1.json").is_file() and time.time() - t0 < 1500:
-        assert proc.poll() is None, "the workflow ended before its second round"
+        assert proc.poll() is None, "the workflow ended before its second round:\n" + log.read_text()[-5000:]
         time.sleep(1)
     time.sleep(5)
     kill_tree(proc)

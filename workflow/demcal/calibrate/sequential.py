@@ -219,9 +219,33 @@ def handover(emulator: Emulator, coded_point) -> dict:
     start, the direction in which the emulator's mean rises fastest there, and its slope."""
     g = emulator.gradient(coded_point)
     norm = float(np.linalg.norm(g))
-    if not norm > 0:
-        raise UserError("handover: the emulator's mean is flat at the hit point; no refinement line")
+    flat = FLAT * emulator.noise_sd
+    if not norm > flat:
+        # A few settings fitted with a length scale at its lower bound: the mean is a bump on each
+        # setting and flat at its centre (seen at CI size: 2 settings x 2 seeds, the hit point one of
+        # them). The line then follows the runs: the slope of a plane through the emulator's means
+        # at the settings run (least squares weighted by their runs; minimum norm where the settings
+        # span fewer dimensions than the factors), the direction in which the response rises there.
+        rep = emulator.replicates
+        g = design_slope(rep.settings, emulator.predict(rep.settings)[0], rep.counts)
+        norm = float(np.linalg.norm(g))
+    if not norm > flat:
+        raise UserError("handover: the emulator's mean is flat at the hit point and across the settings run; "
+                        "no refinement line (widen the factor ranges or run more settings)")
     return {"start": list(map(float, coded_point)), "direction": (g / norm).tolist(), "model_slope": norm}
+
+
+FLAT = 1e-8  # a gradient below this many seed-noise sds per coded unit is no direction
+
+
+def design_slope(settings, means, counts) -> np.ndarray:
+    """d(response)/d(coded factor) of the weighted least-squares plane through the setting means."""
+    w = np.asarray(counts, float)
+    # centred on the weighted mean setting, so the minimum-norm slope lies in the span of the settings
+    X = settings - np.average(settings, axis=0, weights=w)
+    y = means - np.average(means, weights=w)
+    coef, *_ = np.linalg.lstsq(X * np.sqrt(w)[:, None], y * np.sqrt(w), rcond=None)
+    return coef
 
 
 # ----------------------------------------------------------------------------- the round record
