@@ -8,8 +8,11 @@ fill in around them. Durations from the fresh-clone CI of bd5b6ec (2026-12-21,
 docs/measurements/fresh-clone-tests.md); the order of the tests inside a file is kept.
 """
 LONGEST_FIRST = (
-    "tests/diagnose/test_diagnose_yade.py",     # 2,465 s: twin + diagnosis in YADE
-    "tests/workflow/test_tiny_e2e.py",          # 2,285 s: the tiny study end to end
+    "tests/workflow/test_tiny_e2e.py",          # 2,285 s: the tiny study end to end (2,004 s in the CI of 75fd7fd)
+    # twin + diagnosis in YADE: 1,818 s cold in the CI of 75fd7fd; since 2026-12-24 its runs are
+    # kept (docs/measurements/diagnosis-ci-case) and it takes a minute where they match, but cold
+    # (another math path, changed scene code) it is the longest, so it still starts early
+    "tests/diagnose/test_diagnose_yade.py",
     "tests/physics/test_repose.py",             # 1,067 s: 12 repose runs
     "tests/workflow/test_sequential_resume.py",  # 682 s
     "tests/workflow/test_kill_resume.py",        # 496 s

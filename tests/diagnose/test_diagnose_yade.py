@@ -19,9 +19,14 @@ LEVELS = "docs/measurements/2026-12-16-locate/levels.json"
 # shared with two other YADE jobs; the diagnosis simulated 9 runs (the two refits), 18 cached.
 # the twins benchmark's packed run cache (same config, profile, levels and seeds): the baseline mats,
 # force_factor's sensitivity and the two signatures come from it where this machine's math path and
-# scene code match (unpack leaves other runs out), so the CI pays the twin and the refit; elsewhere
-# the diagnosis runs cold, as before (~40 min of CPU)
+# scene code match (unpack leaves other runs out); elsewhere the diagnosis runs cold (~40 min of CPU)
 KEPT_CACHE = Path(__file__).resolve().parents[2] / "docs" / "measurements" / "diagnosis-twins" / "run_cache"
+# this test's own runs (docs/measurements/diagnosis-ci-case/README.md): the twin's (its baseline
+# mats, concealment steps and recorded mats) and the diagnosis' refits, made by this test on
+# 2026-12-24. Unpacked only where their scene code and math path are this machine's: then nothing
+# is simulated and the test checks every stage's code on real runs in a minute instead of ~30 min
+# of the CI; after any change of yade_scripts/ it simulates them again, as before.
+CI_KEPT = KEPT_CACHE.parents[1] / "diagnosis-ci-case"
 
 
 # Found by the fresh-clone CI of bd5b6ec (2026-12-21, docs/diagnosis.md "A quantised springback"):
@@ -31,14 +36,16 @@ KEPT_CACHE = Path(__file__).resolve().parents[2] / "docs" / "measurements" / "di
 # springback chi2 9.0 (not flagged), the flagged hold decay 13,317 -> 6.3 after the refit.
 def test_twin_then_diagnose_names_the_concealed_hold_relaxation(tmp_path):
     rec, truth = tmp_path / "rec", tmp_path / "truth" / "t.json"
+    for kept, into in ((CI_KEPT / "twin_runs", tmp_path / "truth" / "t_work"), (KEPT_CACHE, tmp_path / "cache"),
+                       (CI_KEPT / "run_cache", tmp_path / "cache")):
+        if kept.is_dir():
+            print(f"kept runs {kept.name} of {kept.parent.name}:", unpack(kept, into, log=lambda m: None))
     assert main(["twin", "--config", "config/config.yaml", "--profile", "tiny", "--mechanism", "hold_relaxation",
                  "--strength", "0.8", "--seed", "31", "--piles", "0", "--mats", "3", "--max-steps", "3",
                  "--levels", LEVELS, "--out", str(rec), "--truth", str(truth)]) == 0
     t = json.loads(truth.read_text())
     assert t["concealment"]["peak"]["steps"]  # the peak was checked (and re-tuned where it moved)
     out = tmp_path / "diag"
-    counts = unpack(KEPT_CACHE, tmp_path / "cache", log=lambda m: None) if KEPT_CACHE.is_dir() else None
-    print("kept run cache:", counts)
     assert main(["diagnose", "--recordings", str(rec), "--out", str(out), "--config", "config/config.yaml",
                  "--profile", "tiny", "--levels", LEVELS, "--seeds", "3", "--jobs", "1",
                  "--cache", str(tmp_path / "cache"),

@@ -2,7 +2,7 @@
 X9 -> gamma_RRS, ...), through the whole DAG on real YADE, then the report, then a rerun that must
 do nothing. The names are the only difference: seeds, levels and physics are config/tiny.yaml's.
 
-Slow (real simulations: 24 repose runs of 40-150 s, the refine stage's runs (at most 12) of ~40 s and 2 bending runs
+Slow (real simulations: 24 repose runs of 40-150 s, the refine stage's runs (at most 6) of ~40 s and 2 bending runs
 of ~35 s, on 2 cores). DEMCAL_E2E_WORKDIR=DIR runs it in DIR
 (resuming whatever is missing there) instead of a fresh temporary folder.
 """
@@ -36,10 +36,11 @@ def smk(workdir, *args, timeout=3600):
 
 # The refine stage at CI size: tiny.yaml's own (+-5 deg, up to 50 runs) ended calibrated after 41
 # runs (2026-12-16, docs/calibration.md "Measured at tiny"), ~25 min of the suite on shared cores.
-# Here it is held to 12 runs: every step runs (line, checkpoint decisions, rounds at their points'
-# levels with the common refine seeds, the verdict and calibration.json); which verdict a budget of
-# 12 runs reaches at a seed sd of ~6 deg is chance, so both are checked for what they must say.
-CI_REFINE = {"refine": True, "tolerance_deg": 5.0, "max_runs": 12, "first_seeds": 4, "max_seeds": 8,
+# Here it is held to 6 runs (12 until 2026-12-24; the suite's time): every step runs (line,
+# checkpoint decisions, rounds at their points' levels with the common refine seeds, the verdict and
+# calibration.json); which verdict a budget of 6 runs reaches at a seed sd of ~6 deg is chance, so
+# both are checked for what they must say.
+CI_REFINE = {"refine": True, "tolerance_deg": 5.0, "max_runs": 6, "first_seeds": 2, "max_seeds": 8,
              "seed_base": 5000}
 
 

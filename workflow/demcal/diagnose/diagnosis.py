@@ -280,6 +280,9 @@ def entry_at(m: str, strength: float) -> dict | None:
     return entry
 
 
+INPUT_DECIMALS = 9  # fitted coded steps and strengths are simulated at this many decimals
+
+
 def refit(s: Setup, runner: Runner, t: ev.Table, J, sig, m: str | None, a, b: float, log, steps: int,
           base: dict, done, stage: int = 4):
     """Re-simulate at a decided setting (mechanism m at strength b, or none: m None, the baseline
@@ -296,6 +299,11 @@ def refit(s: Setup, runner: Runner, t: ev.Table, J, sig, m: str | None, a, b: fl
     label = f"refit-{m}" if m else "refit-baseline"
     history = []
     for step in range(1, steps + 1):
+        # the fitted step comes out of a least-squares solve whose last bits follow the machine's
+        # BLAS kernels (1 ulp apart between two sessions, 2026-12-24: a different run key, and in a
+        # chaotic packing a different pile); rounded to 1e-9 of the coded range, every machine runs
+        # the same setting and a kept run cache serves them all
+        a, b = np.round(a, INPUT_DECIMALS), round(float(b), INPUT_DECIMALS)
         cfg, lv = applied(s.cfg, s.levels, s.params, a)
         entry = entry_at(m, b) if m else None
         cfg = sg.mechanism_config(cfg, entry)
