@@ -255,13 +255,29 @@ def run_case(case: str, out: Path, jobs: int, seeds: int, log, draw: Draw = SHAR
     return row(case, out, draw)
 
 
+# verdicts that rest on decide's rule 4 (the candidates weighed); the others never reach it
+WEIGHED = ("named", "tie", "unexplained")
+
+
 def _made_under_another_rule(path: Path) -> str | None:
-    """The locate rule a finished diagnosis was made under, when it is not the current one."""
+    """The locate rule, or for a verdict that weighed candidates the decide rule, a finished
+    diagnosis was made under, when it is not the current one."""
+    from demcal.diagnose.decide import RULE as DECIDE
     from demcal.diagnose.locate import RULE
     if not path.is_file():
         return None
-    made = json.loads(path.read_text()).get("locate_rule", "Holm over every test, until 2026-12-24")
-    return None if made == RULE else made
+    d = json.loads(path.read_text())
+    made = d.get("locate_rule", "Holm over every test, until 2026-12-24")
+    if made != RULE:
+        return made
+    decided = d.get("decide_rule", "rule 4 on dAIC alone, until 2026-12-24")
+    return decided if d.get("verdict") in WEIGHED and decided != DECIDE else None
+
+
+def _stale_label(path: Path) -> str:
+    """' (the old rule)' after a verdict the current rules have not remade yet."""
+    stale = _made_under_another_rule(path)
+    return f" ({stale.split(', until')[0]})" if stale else ""
 
 
 def _failed(folder: Path, stage: str, error: str, log) -> None:
@@ -295,8 +311,8 @@ def row(case: str, out: Path, draw: Draw = SHARED) -> dict | None:
     after = (d.get("fit_after") or {}).get("flagged")
     return {"case": case, "true": true + (" (outside the library)" if truth.get("outside_library") else ""),
             "strength": truth["strength"], "named": d["mechanism"], "correct": correct,
-            # a verdict the current locate rule has not remade yet says so (its rule changed 2026-12-24)
-            "verdict": d["verdict"] + (" (Holm over every test)" if _made_under_another_rule(path) else ""),
+            # a verdict the current locate or decide rule has not remade yet says so (both changed 2026-12-24)
+            "verdict": d["verdict"] + _stale_label(path),
             "located": "; ".join(f"{r['test']}: {r['segment']}" for r in d["located"]) or "-",
             "misfit_flagged_before": before, "misfit_flagged_after": after,
             "reduction": (1 - after / before) if after is not None and before > 0 else None,

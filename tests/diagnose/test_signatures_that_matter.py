@@ -54,8 +54,9 @@ def test_the_verdict_is_the_one_every_signature_gives_and_dear_ones_are_left_out
             continue
         calls = []
         first = {m: np.where(KNOWN, s, 0.0) if m in ON_BOTH else s for m, s in sigs.items()}
-        rest = {m: (lambda m=m: calls.append(m) or sigs[m]) for m in ON_BOTH}
-        chosen, left = signatures_that_matter(r, se, NAMES, first=first, rest=rest, known=KNOWN, **common)
+        rest = {m: (lambda m=m: calls.append(m) or (sigs[m], None)) for m in ON_BOTH}
+        chosen, ses, left = signatures_that_matter(r, se, NAMES, first=first, rest=rest, known=KNOWN, **common)
+        assert ses is None
         part = decide(r, se, NAMES, signatures=chosen, **common)
         assert (part.verdict, part.mechanism, part.separating_segment) == \
                (full.verdict, full.mechanism, full.separating_segment), (draw, full.summary, part.summary)

@@ -63,6 +63,23 @@ def test_a_diagnosis_made_under_another_locate_rule_is_made_again(tmp_path):
     assert tw._made_under_another_rule(path) is None
 
 
+def test_a_weighed_verdict_made_under_another_decide_rule_is_made_again(tmp_path):
+    """A name or tie from before rule 4 weighed the signatures' noise (2026-12-24) is made again;
+    a verdict that never weighed candidates is not (the decide rule cannot change it)."""
+    import json
+
+    from demcal.diagnose.decide import RULE as DECIDE
+    from demcal.diagnose.locate import RULE
+    path = tmp_path / "diagnosis.json"
+    path.write_text(json.dumps({"verdict": "named", "locate_rule": RULE}))
+    assert "dAIC alone" in tw._made_under_another_rule(path)
+    assert tw._stale_label(path) == " (rule 4 on dAIC alone)"
+    path.write_text(json.dumps({"verdict": "no structural mismatch", "locate_rule": RULE}))
+    assert tw._made_under_another_rule(path) is None and tw._stale_label(path) == ""
+    path.write_text(json.dumps({"verdict": "tie", "locate_rule": RULE, "decide_rule": DECIDE}))
+    assert tw._made_under_another_rule(path) is None
+
+
 def test_kept_diagnoses_come_back_with_their_times_and_never_over_newer_ones(tmp_path):
     import json
     kept, out = tmp_path / "kept", tmp_path / "out"

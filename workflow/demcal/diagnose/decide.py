@@ -26,6 +26,11 @@ The rule, fixed before any twin was diagnosed (docs/diagnosis.md, "Deciding"):
    that only the held-out test constrains is fitted on it (profiled out), not predicted.
 4. Two accepted candidates within `TIE_AIC` (2) of each other are a **tie**: it is reported with the
    segment that separates their signatures most (in units of its noise), i.e. the recording to take.
+   When the signatures' own standard errors are given (each is a paired difference of a few seeds),
+   the best is also compared with every other accepted candidate on `TIE_DRAWS` draws of both
+   signatures from their sampling distributions: unless it scores the lower chi2 in at least
+   `TIE_WINS` (95 %) of them against every rival, it is a tie with the rival that wins most often
+   (docs/diagnosis.md, "A tie rule that weighs the signatures' own noise").
 5. Accepted none while rule 1 did not hold: **unexplained** (a mismatch no mechanism in the library
    explains).
 The refit here is linear in the signatures; demcal.diagnose.diagnosis confirms it by re-simulating
@@ -33,6 +38,7 @@ at the refitted setting.
 """
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -44,6 +50,13 @@ from demcal.errors import UserError
 AIC_GAIN = 10.0
 FLAGGED_SHARE = 0.5
 TIE_AIC = 2.0
+# rule 4's second half: draws of each signature from its paired standard error, and the share of
+# them the best must win against every rival to be named (a fixed seed: same inputs, same verdict)
+TIE_DRAWS = 200
+TIE_WINS = 0.95
+TIE_SEED = 20261224
+# recorded in diagnosis.json: a verdict made under another rule is made again by the benchmark
+RULE = "rule 4 with the signatures' noise (best wins 95 % of 200 draws), since 2026-12-24"
 NO_MISMATCH, PARAMETER_ERROR, NAMED, TIE, UNEXPLAINED = (
     "no structural mismatch", "parameter error", "named", "tie", "unexplained")
 
@@ -67,6 +80,9 @@ class Candidate:
     held_out_limit: float | None  # ... and the chi2(n_held) (1 - alpha) quantile it must stay under
     accepted: bool
     why: str
+    # share of TIE_DRAWS draws of the signatures in which the best accepted candidate scores the
+    # lower chi2 than this one (None: not compared: no signature errors given, or it is the best)
+    best_wins: float | None = None
 
 
 @dataclass
@@ -110,10 +126,12 @@ def _check(r, se, J, names, signatures, flagged, lower, upper):
 
 
 def decide(residual, se, names, *, baseline_sensitivity, baseline_lower, baseline_upper,
-           signatures: dict, flagged, held_out=None, alpha: float = 0.05) -> Decision:
+           signatures: dict, flagged, held_out=None, alpha: float = 0.05,
+           signature_se: dict | None = None) -> Decision:
     """residual, se, names, flagged: per segment; baseline_sensitivity (n x p) with the bounds of
     the coded step each parameter may take; signatures: {mechanism: (n,) per unit strength};
-    held_out: boolean mask of the segments of one test kept out of a second refit."""
+    held_out: boolean mask of the segments of one test kept out of a second refit; signature_se:
+    {mechanism: (n,) standard errors of its signature} (rule 4's draws; None: rule 4 on dAIC alone)."""
     r, se = np.asarray(residual, float), np.asarray(se, float)
     J = np.asarray(baseline_sensitivity, float).reshape(r.size, -1)
     flagged = np.asarray(flagged, bool)
@@ -145,16 +163,28 @@ def decide(residual, se, names, *, baseline_sensitivity, baseline_lower, baselin
                        (f"; the best candidate, {best.name}, fails: {best.why}." if best else "."))
         return dec
     top = accepted[0]
-    rivals = [c for c in accepted[1:] if top.d_aic - c.d_aic < TIE_AIC]
+    if signature_se is not None:
+        fit = dict(r=r, se=se, J=J, lower=baseline_lower, upper=baseline_upper)
+        top_chi2 = drawn_chi2(signature_draws(top.name, signatures[top.name], signature_se.get(top.name)), **fit)
+        for c in accepted[1:]:
+            c.best_wins = win_share(top_chi2, drawn_chi2(
+                signature_draws(c.name, signatures[c.name], signature_se.get(c.name)), **fit))
+    rivals = [c for c in accepted[1:]
+              if top.d_aic - c.d_aic < TIE_AIC or (c.best_wins is not None and c.best_wins < TIE_WINS)]
     if rivals:
-        other = rivals[0]
+        # the partner: the rival that beats the best most often in the draws, else the closest in dAIC
+        other = min(rivals, key=lambda c: (1.0 if c.best_wins is None else c.best_wins, top.d_aic - c.d_aic))
         gap = np.abs(signatures[top.name] * top.fit.strength - signatures[other.name] * other.fit.strength) / se
         dec.verdict, dec.mechanism, dec.separating_segment = TIE, None, names[int(np.argmax(gap))]
+        noisy = ("" if other.best_wins is None else
+                 f"; {top.name} scores the better fit in {100 * other.best_wins:.0f} % of {TIE_DRAWS} draws of the "
+                 f"signatures from their seed noise (naming needs {100 * TIE_WINS:.0f} %)")
         dec.summary = (f"A tie: {top.name} (dAIC {top.d_aic:.1f}) and {other.name} ({other.d_aic:.1f}) explain the "
-                       f"misfit alike; the segment that separates them most is {dec.separating_segment}: "
+                       f"misfit alike{noisy}; the segment that separates them most is {dec.separating_segment}: "
                        f"record it (or more replicates of it) to decide.")
         return dec
     dec.verdict, dec.mechanism = NAMED, top.name
+    compared = [c for c in accepted[1:] if c.best_wins is not None]
     dec.summary = (f"The model leaves out {top.name}: at strength {top.fit.strength:.2f} of its range it lowers "
                    f"chi2 from {base.chi2:.1f} to {top.fit.chi2:.1f} (dAIC {top.d_aic:.1f}), "
                    f"{100 * top.flagged_share:.0f} % of the gain in the flagged segments"
@@ -163,7 +193,10 @@ def decide(residual, se, names, *, baseline_sensitivity, baseline_lower, baselin
                       if top.held_out_gain > 0 else
                       f", and it predicts the held-out test within its noise (prediction chi2 {top.held_out_chi2:.1f} "
                       f"<= {top.held_out_limit:.1f}; no better than the baseline there, which it does not act on "
-                      f"or only slightly)") + ".")
+                      f"or only slightly)")
+                   + (f"; it fits better than every other accepted candidate in at least "
+                      f"{100 * min(c.best_wins for c in compared):.0f} % of {TIE_DRAWS} draws of the signatures from "
+                      f"their seed noise" if compared else "") + ".")
     return dec
 
 
@@ -208,6 +241,32 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
                      "; ".join(reasons) if reasons else "passes every criterion")
 
 
+def signature_draws(name: str, signature, signature_se) -> np.ndarray:
+    """TIE_DRAWS x n draws of one signature from independent normal errors per segment. Each
+    mechanism draws from its own stream (seeded by its name), so its draws are the same whichever
+    other candidates are compared and whichever segments are known. Independence between
+    mechanisms ignores that their paired differences share the baseline's runs, which, if anything,
+    makes two signatures look less alike and ties likelier."""
+    s = np.asarray(signature, float)
+    e = np.zeros(s.size) if signature_se is None else np.nan_to_num(np.asarray(signature_se, float))
+    z = np.random.default_rng([TIE_SEED, zlib.crc32(name.encode())]).standard_normal((TIE_DRAWS, s.size))
+    return s[None, :] + e[None, :] * z
+
+
+def drawn_chi2(draws, r, se, J, lower, upper, known=None) -> np.ndarray:
+    """chi2 of the candidate refit for every drawn signature (on the segments `known` only, when
+    given: the bound's fit, as in d_aic_bound)."""
+    k = np.ones(np.asarray(r).size, bool) if known is None else np.asarray(known, bool)
+    r, se, J = np.asarray(r, float)[k], np.asarray(se, float)[k], np.asarray(J, float).reshape(k.size, -1)[k]
+    return np.array([_fit(r, se, J, lower, upper, d[k]).chi2 for d in draws])
+
+
+def win_share(chi2_best, chi2_rival) -> float:
+    """Share of draws in which the best scores the lower chi2 (equal counts half)."""
+    a, b = np.asarray(chi2_best), np.asarray(chi2_rival)
+    return float(np.mean((a < b) + 0.5 * (a == b)))
+
+
 def d_aic_bound(residual, se, baseline_sensitivity, baseline_lower, baseline_upper, signature, known,
                 base_chi2: float) -> float:
     """The most dAIC a candidate can score while its signature is known only on the segments `known`
@@ -220,45 +279,72 @@ def d_aic_bound(residual, se, baseline_sensitivity, baseline_lower, baseline_upp
                  - 2.0)
 
 
-def can_change_verdict(bound: float, best_accepted: float | None) -> bool:
+def can_change_verdict(bound: float, best_accepted: float | None, best_wins: float | None = None) -> bool:
     """Whether a candidate whose dAIC is at most `bound` could change decide's verdict: it must be
-    able to pass rule 3 (dAIC >= AIC_GAIN) and to beat or tie (rule 4, within TIE_AIC) the best
-    accepted candidate so far. A candidate that cannot is not accepted as top or as a rival in any
-    case, so leaving it out leaves the verdict, the name and a tie's partner as they are."""
+    able to pass rule 3 (dAIC >= AIC_GAIN) and to beat or tie (rule 4) the best accepted candidate
+    so far: within TIE_AIC of it, or beating it in more than 1 - TIE_WINS of the signature draws
+    (best_wins: the share of draws in which the best's dAIC exceeds the candidate's bound, which is
+    at most the share it beats the candidate by). A candidate that cannot is not accepted as top or
+    as a rival in any case, so leaving it out leaves the verdict, the name and a tie's partner as
+    they are."""
     if bound < AIC_GAIN:
         return False
-    return best_accepted is None or best_accepted - bound < TIE_AIC
+    if best_accepted is None:
+        return True
+    return best_accepted - bound < TIE_AIC or (best_wins is not None and best_wins < TIE_WINS)
 
 
 def signatures_that_matter(residual, se, names, *, first: dict, rest: dict, known, baseline_sensitivity,
-                           baseline_lower, baseline_upper, **common) -> tuple[dict, dict]:
+                           baseline_lower, baseline_upper, first_se: dict | None = None,
+                           **common) -> tuple[dict, dict | None, dict]:
     """Branch and bound over the dear part of the signatures. first: {mechanism: signature} known
-    on the segments `known` (complete for a mechanism acting on nothing else); rest: {mechanism:
-    callable returning its full signature} for those acting on other segments too. Candidates of
+    on the segments `known` (complete for a mechanism acting on nothing else), first_se its
+    standard errors (None: rule 4 on dAIC alone); rest: {mechanism: callable returning its full
+    (signature, standard errors or None)} for those acting on other segments too. Candidates of
     `rest` are completed in order of their dAIC bound while can_change_verdict holds for them.
-    Returns ({mechanism: signature} to decide on, {left out: (its bound, the best accepted dAIC
-    then, or None)}): decide on the first gives the verdict, name and tie partner decide on every
-    completed signature would."""
+    Returns ({mechanism: signature} to decide on, their standard errors or None, {left out: (its
+    bound, the best accepted dAIC then, or None)}): decide on the first two gives the verdict, name
+    and tie partner decide on every completed signature would.
+
+    Exact for rule 4's draws too: a mechanism's draws on the known segments are the same numbers
+    whether or not the rest of it is known (signature_draws), and on every draw its full chi2 is at
+    least its known-segment chi2, so its drawn dAIC is at most its drawn bound: the best beats it in
+    at least the share of draws in which the best's drawn dAIC exceeds that bound."""
     args = dict(baseline_sensitivity=baseline_sensitivity, baseline_lower=baseline_lower,
                 baseline_upper=baseline_upper, **common)
     sigs = {m: v for m, v in first.items() if m not in rest}
+    ses = None if first_se is None else {m: v for m, v in first_se.items() if m not in rest}
+    fit = dict(r=residual, se=se, J=np.asarray(baseline_sensitivity, float).reshape(np.asarray(residual).size, -1),
+               lower=baseline_lower, upper=baseline_upper)
 
     def best_accepted():
-        ok = [c.d_aic for c in decide(residual, se, names, signatures=sigs, **args).candidates if c.accepted] \
+        # point estimates only: rule 3 and the best's dAIC do not depend on the draws
+        ok = [c for c in decide(residual, se, names, signatures=sigs, **args).candidates if c.accepted] \
             if sigs else []
-        return max(ok) if ok else None
+        return max(ok, key=lambda c: c.d_aic) if ok else None
+
+    def wins_over_bound(best, m):
+        if ses is None or best is None:
+            return None
+        best_chi2 = drawn_chi2(signature_draws(best.name, sigs[best.name], ses.get(best.name)), **fit)
+        bound_chi2 = drawn_chi2(signature_draws(m, first[m], first_se.get(m)), **fit, known=known)
+        return win_share(best_chi2, bound_chi2)
 
     base_chi2 = decide(residual, se, names, signatures={}, **args).baseline.chi2
     bounds = {m: d_aic_bound(residual, se, baseline_sensitivity, baseline_lower, baseline_upper, first[m], known,
                              base_chi2) for m in rest}
     left_out, best = {}, best_accepted()
     for m in sorted(rest, key=lambda x: -bounds[x]):
-        if can_change_verdict(bounds[m], best):
-            sigs[m] = np.asarray(rest[m](), float)
+        top = None if best is None else best.d_aic
+        if can_change_verdict(bounds[m], top, None if bounds[m] < AIC_GAIN else wins_over_bound(best, m)):
+            full, full_se = rest[m]()
+            sigs[m] = np.asarray(full, float)
+            if ses is not None:
+                ses[m] = np.zeros(sigs[m].size) if full_se is None else np.asarray(full_se, float)
             best = best_accepted()
         else:
-            left_out[m] = (bounds[m], best)
-    return sigs, left_out
+            left_out[m] = (bounds[m], top)
+    return sigs, ses, left_out
 
 
 def standard_errors(se, J, s=None) -> np.ndarray:

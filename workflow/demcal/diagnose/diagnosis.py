@@ -30,6 +30,7 @@ from scipy import stats
 from demcal.diagnose import evidence as ev
 from demcal.diagnose import signatures as sg
 from demcal.diagnose.locate import RULE as LOCATE_RULE
+from demcal.diagnose.decide import RULE as DECIDE_RULE
 from demcal.errors import UserError
 from demcal.files import write_json_atomic
 
@@ -202,9 +203,10 @@ def worth_measuring(s: Setup, t: ev.Table) -> tuple[list[str], dict[str, str]]:
 
 
 def signatures_of(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], log,
-                  kinds: set | None = None) -> tuple[dict, dict]:
-    """({mechanism: signature per unit strength on the table's segments}, {mechanism: notes}), on
-    the tests of `kinds` only when given (0 on the others), every run in one batch."""
+                  kinds: set | None = None) -> tuple[dict, dict, dict]:
+    """({mechanism: signature per unit strength on the table's segments}, {mechanism: its standard
+    errors, same units}, {mechanism: notes}), on the tests of `kinds` only when given (0 on the
+    others), every run in one batch."""
     from demcal.diagnose import twin_setting as ts
     kinds = s.kinds if kinds is None else kinds
     notes: dict = {}
@@ -214,53 +216,55 @@ def signatures_of(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], 
     log(f"stage 2/{STAGES}: signatures of {', '.join(mechanisms)}"
         + ("" if kinds == s.kinds else f" on {', '.join(sorted(kinds))}"))
     runner.run(batches, "signatures")
-    sigs = {}
+    sigs, ses = {}, {}
     for m in mechanisms:
         rows = sg.measure(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=kinds, simulate=False, log=log)
         st = sg.SETTINGS[m]
         top = ts.documented_range(m)[1]
         # per unit of the parameter -> per unit strength (1 = the top of the documented range)
         sigs[m], missing = ev.line_up(t, rows, "per_unit", scale=top - st.off)
+        ses[m], _ = ev.line_up(t, rows, "se", scale=(top - st.off) / (st.on - st.off))
         for kind in set(st.tests) & kinds:
             path = sg.signature_file(s.cache, m, kind, s.cfg, s.profile, s.levels, s.seeds)
             if path.is_file():
                 s.use(f for side in json.loads(path.read_text()).get("runs", {}).values() for f in side)
         notes[m] = [f"signature of {m} not measured at {x} (a seed had no value): taken as 0" for x in missing]
-    return sigs, notes
+    return sigs, ses, notes
 
 
 def bounded_signatures(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], common: dict,
-                       log) -> tuple[dict, list[str], dict]:
+                       log) -> tuple[dict, dict, list[str], dict]:
     """The candidates' signatures, each test's paid only where it can change the verdict
     (docs/diagnosis.md, "Signatures only where they can change the verdict"): every candidate is
     measured first on the tests with a flagged segment; one acting on other tests too (a pile
     signature costs ~5-25 min of a core) is measured there only while its dAIC, bounded from the
     flagged tests' segments alone, could still make it the named mechanism or a tie's partner
-    (decide.signatures_that_matter). Returns (signatures, notes, {left out: why})."""
-    from demcal.diagnose.decide import AIC_GAIN, TIE_AIC, signatures_that_matter
+    (decide.signatures_that_matter). Returns (signatures, their standard errors, notes, {left out: why})."""
+    from demcal.diagnose.decide import AIC_GAIN, TIE_AIC, TIE_WINS, signatures_that_matter
     flagged_kinds = flagged_test_kinds(t)
     known = np.array([KIND_OF_TEST[k[0]] in flagged_kinds for k in t.keys])
-    first, notes = signatures_of(s, runner, t, mechanisms, log, kinds=flagged_kinds)
+    first, first_se, notes = signatures_of(s, runner, t, mechanisms, log, kinds=flagged_kinds)
     others = {m: sorted((set(sg.SETTINGS[m].tests) & s.kinds) - flagged_kinds) for m in mechanisms}
 
     def completed(m):
         def run():
-            full, more = signatures_of(s, runner, t, [m], log)
+            full, full_se, more = signatures_of(s, runner, t, [m], log)
             notes[m] = more[m]
-            return full[m]
+            return full[m], full_se[m]
         return run
 
-    sigs, left = signatures_that_matter(t.residual, t.se, t.names, first=first, known=known,
+    sigs, ses, left = signatures_that_matter(t.residual, t.se, t.names, first=first, first_se=first_se, known=known,
                                         rest={m: completed(m) for m in mechanisms if others[m]}, **common)
     why = {}
     for m, (bound, best) in left.items():
         why[m] = (f"measured on {', '.join(sorted(flagged_kinds))} only: its dAIC can be at most {bound:.1f} whatever "
                   f"its {', '.join(others[m])} signature, "
                   + (f"below the {AIC_GAIN:g} acceptance needs" if best is None or bound < AIC_GAIN
-                     else f"not within {TIE_AIC:g} of the best accepted candidate's {best:.1f}")
+                     else f"not within {TIE_AIC:g} of the best accepted candidate's {best:.1f}, which beats "
+                          f"even that bound in at least {100 * TIE_WINS:.0f} % of the signature draws")
                   + f": it cannot change the verdict ({', '.join(others[m])} runs not paid)")
         log(f"signature of {m}: {why[m]}")
-    return sigs, [n for m in sigs for n in notes[m]], why
+    return sigs, ses, [n for m in sigs for n in notes[m]], why
 
 
 def entry_at(m: str, strength: float) -> dict | None:
@@ -362,7 +366,7 @@ def _intervals(s: Setup, t: ev.Table, J, sig, cand) -> dict:
 def _candidate_dict(s, t, J, sigs, c) -> dict:
     return {"name": c.name, "score": {"d_aic": c.d_aic, "flagged_share": c.flagged_share},
             "accepted": c.accepted, "why": c.why, "parameters": _intervals(s, t, J, sigs[c.name], c),
-            "fit": {"chi2_linear": c.fit.chi2},
+            "fit": {"chi2_linear": c.fit.chi2}, "best_wins_in_draws": c.best_wins,
             "held_out": {"gain": c.held_out_gain, "prediction_chi2": c.held_out_chi2, "limit": c.held_out_limit}}
 
 
@@ -415,7 +419,8 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
               "recordings": str(s.rec.folder), "recorded": s.rec.what(), "config": str(s.config),
               "profile": s.profile, "levels": s.levels, "levels_file": str(o.levels), "seeds": s.seeds,
               "baseline_parameters": [p.name for p in s.params], "library": s.mechanisms,
-              "cache": str(s.cache), "locate_rule": LOCATE_RULE}
+              "cache": str(s.cache), "locate_rule": LOCATE_RULE,
+              "decide_rule": DECIDE_RULE}
     after = None
     if o.locate_only or not located:
         result["verdict"] = "located only" if o.locate_only else "no structural mismatch"
@@ -448,17 +453,17 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
         if dec.verdict not in (NO_MISMATCH, PARAMETER_ERROR):  # re-tuning alone does not absorb it
             measured, skipped = worth_measuring(s, t)
             if not measured:
-                sigs, notes, pruned = {}, [], {}
+                sigs, ses, notes, pruned = {}, {}, [], {}
             elif o.all_signatures:
-                sigs, by_m = signatures_of(s, runner, t, measured, log)
+                sigs, ses, by_m = signatures_of(s, runner, t, measured, log)
                 notes, pruned = [n for m in sigs for n in by_m[m]], {}
             else:
-                sigs, notes, pruned = bounded_signatures(s, runner, t, measured, common, log)
+                sigs, ses, notes, pruned = bounded_signatures(s, runner, t, measured, common, log)
             result["not_measured"] = {**skipped, **pruned}
             result["notes"] += notes
             log(f"stage 3/{STAGES}: deciding among {', '.join(sigs) or 'no candidate'} on {len(t.keys)} segments "
                 f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
-            dec = decide(t.residual, t.se, t.names, signatures=sigs, **common)
+            dec = decide(t.residual, t.se, t.names, signatures=sigs, signature_se=ses, **common)
         else:
             log(f"stage 3/{STAGES}: {dec.verdict}: no signature needed")
         result["verdict"], result["mechanism"] = dec.verdict, dec.mechanism
