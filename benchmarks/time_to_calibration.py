@@ -24,11 +24,19 @@ refine, search) and r to the search's Sobol seed, so the repeats share no run. A
 CPU seconds are the YADE processes' own (result.json simulation.cpu_time_s) of the repose runs the
 calibration used (every stage before the verdict; the bending verification after it is not counted).
 Writes DIR/table.csv and DIR/table.md.
+
+Sessions start on a bare machine and a repeat costs ~1 h on 2 cores, so every finished repeat is
+kept in the repository (--keep, default KEPT below, one folder per base config): its row
+(row.json, with the merged study config's hash and the code commit), study.yaml, and the small
+records of how it got there (calibration.json, the search's and the refine stage's decisions and
+run tables). A kept repeat whose study config hashes the same is not run again; its row is read.
+`--no-keep` neither reads nor writes the kept folder.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -36,6 +44,11 @@ from pathlib import Path
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+KEPT = ROOT / "docs" / "measurements" / "time-to-calibration"
+# a finished repeat's small records, relative to its workdir (what a reader needs to follow it)
+KEPT_FILES = ("study.yaml", "results/calibrated/calibration.json", "results/calibrated/rounds.csv",
+              "results/sequential/runs.csv", "results/sequential/summary.json", "results/refine/line.json")
+KEPT_DIRS = ("results/sequential/decisions", "results/refine/decisions")
 SNAKEMAKE = Path(sys.executable).parent / "snakemake"
 METHODS = ("pb_bbd", "bbd_replicates", "sequential", "sequential_expensive", "multifidelity")
 SEQUENTIAL_METHODS = ("sequential", "sequential_expensive", "multifidelity")
@@ -137,6 +150,43 @@ def row(method: str, r: int, wd: Path) -> dict | None:
             "profile": c.get("profile")}
 
 
+def config_hash(cfg: dict) -> str:
+    """Hash of the merged study config a repeat runs (base config, method and seed shifts)."""
+    import hashlib
+    import tempfile
+
+    from demcal.config import load_config
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:  # extends: from the repo root
+        yaml.safe_dump(cfg, f, sort_keys=False)
+    try:
+        merged = load_config(Path(f.name))
+    finally:
+        Path(f.name).unlink()
+    return hashlib.sha256(json.dumps(merged, sort_keys=True, default=str).encode()).hexdigest()[:16]
+
+
+def kept_row(kept: Path, method: str, r: int, chash: str) -> dict | None:
+    path = kept / f"{method}-{r}" / "row.json"
+    if not path.is_file():
+        return None
+    got = json.loads(path.read_text())
+    return got["row"] if got.get("config_hash") == chash else None
+
+
+def keep_repeat(kept: Path, wd: Path, got: dict, chash: str) -> None:
+    dst = kept / wd.name
+    dst.mkdir(parents=True, exist_ok=True)
+    for rel in KEPT_FILES:
+        if (wd / rel).is_file():
+            (dst / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(wd / rel, dst / rel)
+    for rel in KEPT_DIRS:
+        if (wd / rel).is_dir():
+            shutil.copytree(wd / rel, dst / rel, dirs_exist_ok=True)
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    (dst / "row.json").write_text(json.dumps({"row": got, "config_hash": chash, "code_commit": commit}, indent=1))
+
+
 def table(rows: list[dict], out: Path) -> str:
     import pandas as pd
     df = pd.DataFrame(rows)
@@ -162,9 +212,12 @@ def main(argv=None) -> int:
                     help="lift speed factor of the expensive fidelity (sequential_expensive, multifidelity)")
     ap.add_argument("--out", default=str(ROOT / "results" / "benchmarks" / "time_to_calibration"))
     ap.add_argument("--table-only", action="store_true", help="the table of the finished repeats, no simulation")
+    ap.add_argument("--keep", default=None, help=f"kept folder of finished repeats (default {KEPT.relative_to(ROOT)}/CONFIG)")
+    ap.add_argument("--no-keep", action="store_true", help="neither read nor write kept repeats")
     a = ap.parse_args(argv)
     out, base = Path(a.out), Path(a.config).resolve()
     out.mkdir(parents=True, exist_ok=True)
+    kept = None if a.no_keep else (Path(a.keep) if a.keep else KEPT / base.stem)
 
     def log(msg):
         sys.stderr.write(f"time_to_calibration: {msg}\n")
@@ -173,7 +226,18 @@ def main(argv=None) -> int:
     rows = []
     for m in a.methods:
         for r in range(a.repeats):
-            got = row(m, r, out / f"{m}-{r}") if a.table_only else run_repeat(base, m, r, out, a.jobs, log, a.expensive_lift_factor)
+            wd = out / f"{m}-{r}"
+            chash = config_hash(repeat_config(base, m, r, a.jobs, a.expensive_lift_factor))
+            got = None if kept is None or (wd / "results" / "calibrated" / "calibration.json").is_file() \
+                else kept_row(kept, m, r, chash)
+            if got:
+                log(f"{m}-{r}: kept in {kept}")
+            elif a.table_only:
+                got = row(m, r, wd)
+            else:
+                got = run_repeat(base, m, r, out, a.jobs, log, a.expensive_lift_factor)
+                if got and kept is not None:
+                    keep_repeat(kept, wd, got, chash)
             if got:
                 rows.append(got)
                 log(f"{m}-{r}: {got['status']}, {got['dem_runs']} runs, {got['cpu_s']} CPU s")
@@ -181,6 +245,8 @@ def main(argv=None) -> int:
         print("no finished repeat")
         return 0
     print(table(rows, out))
+    if kept is not None:  # every kept repeat, not only this call's methods
+        table([json.loads(f.read_text())["row"] for f in sorted(kept.glob("*/row.json"))], kept)
     return 0
 
 
