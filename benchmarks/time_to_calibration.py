@@ -173,7 +173,7 @@ def kept_row(kept: Path, method: str, r: int, chash: str) -> dict | None:
     return got["row"] if got.get("config_hash") == chash else None
 
 
-def keep_repeat(kept: Path, wd: Path, got: dict, chash: str) -> None:
+def keep_repeat(kept: Path, wd: Path, got: dict, chash: str, commit: str) -> None:
     dst = kept / wd.name
     dst.mkdir(parents=True, exist_ok=True)
     for rel in KEPT_FILES:
@@ -183,7 +183,6 @@ def keep_repeat(kept: Path, wd: Path, got: dict, chash: str) -> None:
     for rel in KEPT_DIRS:
         if (wd / rel).is_dir():
             shutil.copytree(wd / rel, dst / rel, dirs_exist_ok=True)
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     (dst / "row.json").write_text(json.dumps({"row": got, "config_hash": chash, "code_commit": commit}, indent=1))
 
 
@@ -223,13 +222,15 @@ def main(argv=None) -> int:
         sys.stderr.write(f"time_to_calibration: {msg}\n")
         sys.stderr.flush()
 
+    # the code a repeat runs: HEAD when this benchmark starts (recorded with each kept row)
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
     rows = []
     for m in a.methods:
         for r in range(a.repeats):
             wd = out / f"{m}-{r}"
             chash = config_hash(repeat_config(base, m, r, a.jobs, a.expensive_lift_factor))
-            got = None if kept is None or (wd / "results" / "calibrated" / "calibration.json").is_file() \
-                else kept_row(kept, m, r, chash)
+            # a kept row stays as kept (its code commit is the one it was run at)
+            got = None if kept is None else kept_row(kept, m, r, chash)
             if got:
                 log(f"{m}-{r}: kept in {kept}")
             elif a.table_only:
@@ -237,7 +238,7 @@ def main(argv=None) -> int:
             else:
                 got = run_repeat(base, m, r, out, a.jobs, log, a.expensive_lift_factor)
                 if got and kept is not None:
-                    keep_repeat(kept, wd, got, chash)
+                    keep_repeat(kept, wd, got, chash, commit)
             if got:
                 rows.append(got)
                 log(f"{m}-{r}: {got['status']}, {got['dem_runs']} runs, {got['cpu_s']} CPU s")

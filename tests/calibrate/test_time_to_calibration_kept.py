@@ -29,7 +29,7 @@ def test_a_kept_repeat_is_read_back_only_for_its_own_config(tmp_path):
     (wd / "results" / "refine" / "decisions" / "0.json").write_text("{}")
     got = ttc.row("sequential", 0, wd)
     kept = tmp_path / "kept"
-    ttc.keep_repeat(kept, wd, got, "abc")
+    ttc.keep_repeat(kept, wd, got, "abc", "0123abc")
     assert (kept / "sequential-0" / "results" / "refine" / "decisions" / "0.json").is_file()
     assert (kept / "sequential-0" / "results" / "calibrated" / "calibration.json").is_file()
     assert ttc.kept_row(kept, "sequential", 0, "abc") == json.loads(json.dumps(got))
