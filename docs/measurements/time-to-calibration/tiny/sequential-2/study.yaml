@@ -1,0 +1,19 @@
+extends: config/tiny.yaml
+screening:
+  seed_base: 21000
+response_surface:
+  seed_base: 22000
+verification:
+  seeds:
+  - 23001
+  - 23002
+  bending:
+    enabled: false
+calibration:
+  refine: true
+  seed_base: 25000
+  method: sequential
+  sequential:
+    seed_base: 27000
+    seed: 2000
+    batch: 2
