@@ -39,6 +39,7 @@ def test_a_lead_within_the_signatures_noise_is_a_tie_and_a_precise_one_is_named(
     rival = next(c for c in noisy.candidates if c.name == "y")
     assert rival.best_wins < TIE_WINS and f"of {TIE_DRAWS} draws" in noisy.summary
     assert noisy.separating_segment == "s1"  # the segment where the two differ
+    assert "more seeds of that signature" in noisy.summary  # the draws, not the dAIC margin, made it
     _, _, _, _, tiny = two_candidates(1e-6)
     precise = decide(r, se, names, signature_se=tiny, **kw)
     assert precise.verdict == NAMED and precise.mechanism == "x", precise.summary

@@ -179,6 +179,8 @@ def decide(residual, se, names, *, baseline_sensitivity, baseline_lower, baselin
         noisy = ("" if other.best_wins is None else
                  f"; {top.name} scores the better fit in {100 * other.best_wins:.0f} % of {TIE_DRAWS} draws of the "
                  f"signatures from their seed noise (naming needs {100 * TIE_WINS:.0f} %)")
+        if other.best_wins is not None and top.d_aic - other.d_aic >= TIE_AIC:
+            noisy += _noisiest(signatures, signature_se, (top.name, other.name), flagged, names)
         dec.summary = (f"A tie: {top.name} (dAIC {top.d_aic:.1f}) and {other.name} ({other.d_aic:.1f}) explain the "
                        f"misfit alike{noisy}; the segment that separates them most is {dec.separating_segment}: "
                        f"record it (or more replicates of it) to decide.")
@@ -239,6 +241,23 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
                        f"and outside its noise (prediction chi2 {chi2_held:.1f})")
     return Candidate(name, fit, d_aic, share, held_gain, chi2_held, limit, not reasons,
                      "; ".join(reasons) if reasons else "passes every criterion")
+
+
+def _noisiest(signatures, signature_se, pair, flagged, names) -> str:
+    """When the draws alone make the tie: the signature value, on a flagged segment, whose seed
+    noise is the largest share of it (more seeds of that signature may settle the tie without a
+    new recording)."""
+    best = None
+    for m in pair:
+        s, e = np.asarray(signatures[m], float), np.nan_to_num(np.asarray(signature_se.get(m, 0.0), float))
+        for k in np.flatnonzero(np.asarray(flagged, bool) & (s != 0)):
+            share = float(e[k] / abs(s[k])) if np.ndim(e) else 0.0
+            if best is None or share > best[0]:
+                best = (share, m, names[k])
+    if best is None or best[0] <= 0:
+        return ""
+    return (f"; the noisiest signature value is {best[1]}'s at {best[2]} (its se {100 * best[0]:.0f} % of it): "
+            f"more seeds of that signature may settle it without a new recording")
 
 
 def signature_draws(name: str, signature, signature_se) -> np.ndarray:
