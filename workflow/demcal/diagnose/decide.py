@@ -249,9 +249,10 @@ def _noisiest(signatures, signature_se, pair, flagged, names) -> str:
     new recording)."""
     best = None
     for m in pair:
-        s, e = np.asarray(signatures[m], float), np.nan_to_num(np.asarray(signature_se.get(m, 0.0), float))
+        s = np.asarray(signatures[m], float)
+        e = np.nan_to_num(np.asarray(signature_se.get(m, np.zeros_like(s)), float))
         for k in np.flatnonzero(np.asarray(flagged, bool) & (s != 0)):
-            share = float(e[k] / abs(s[k])) if np.ndim(e) else 0.0
+            share = float(e[k] / abs(s[k]))
             if best is None or share > best[0]:
                 best = (share, m, names[k])
     if best is None or best[0] <= 0:
