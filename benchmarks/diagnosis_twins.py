@@ -260,10 +260,11 @@ WEIGHED = ("named", "tie", "unexplained")
 
 
 def _made_under_another_rule(path: Path) -> str | None:
-    """The locate rule, or for a verdict that weighed candidates the decide rule, a finished
-    diagnosis was made under, when it is not the current one."""
+    """The locate rule, or for a verdict that weighed candidates the decide rule (for a tie, also
+    rule 5's), a finished diagnosis was made under, when it is not the current one."""
     from demcal.diagnose.decide import RULE as DECIDE
     from demcal.diagnose.locate import RULE
+    from demcal.diagnose.settle import RULE as SETTLE
     if not path.is_file():
         return None
     d = json.loads(path.read_text())
@@ -271,7 +272,10 @@ def _made_under_another_rule(path: Path) -> str | None:
     if made != RULE:
         return made
     decided = d.get("decide_rule", "rule 4 on dAIC alone, until 2026-12-24")
-    return decided if d.get("verdict") in WEIGHED and decided != DECIDE else None
+    if d.get("verdict") in WEIGHED and decided != DECIDE:
+        return decided
+    settled = d.get("settle_rule", "no rule 5, until 2026-12-24")  # rule 5 acts on ties only
+    return settled if d.get("verdict") == "tie" and settled != SETTLE else None
 
 
 def _stale_label(path: Path) -> str:

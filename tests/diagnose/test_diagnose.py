@@ -183,3 +183,31 @@ def test_a_parameter_error_is_called_so_without_paying_for_signatures(tmp_path):
     # re-simulated baseline refits (both tests each step): no signature run
     assert len(twin_fakes.CALLS) == result["runs"]["simulated"] == 6 + 9 + 6 * len(steps)
     assert not result["candidates"]
+
+
+def test_a_signature_at_more_seeds_pays_only_its_new_seeds_and_keeps_the_first_ones(agglomerated, tmp_path):
+    """Rule 5's measurement (demcal.diagnose.settle): a signature re-measured at twice the seeds
+    reuses the diagnosis' N paired runs and pays N baseline + N mechanism runs at the new seeds."""
+    from demcal.diagnose.diagnosis import KIND_OF_TEST, Runner, _located, baseline_folders, prepare, \
+        signature_seeds, signatures_of
+    from demcal.diagnose.settle import SETTLE_SEEDS_FACTOR
+    from demcal.diagnose.simulate import seeds
+    tmp, rec, *_ = agglomerated
+    quiet = lambda m: None  # noqa: E731
+    o = options(tmp, rec, out=tmp_path / "more")  # the first diagnosis' cache
+    s = prepare(o, quiet)
+    runner = Runner(s, o, quiet, twin_fakes.fake_simulate)
+    t = ev.table(_located(s, baseline_folders(s, runner), o.alpha, quiet)[0])
+    few, few_se, _ = signatures_of(s, runner, t, ["agglomerates"], quiet, kinds={"bending"})
+    before = s.counts["simulated"]
+    more = frozenset({("agglomerates", "bending")})
+    assert signature_seeds(s, "agglomerates", "bending", more) == seeds(SETTLE_SEEDS_FACTOR * 3, s.seeds[0])
+    assert signature_seeds(s, "agglomerates", "repose", more) == s.seeds
+    many, many_se, _ = signatures_of(s, runner, t, ["agglomerates"], quiet, kinds={"bending"}, more=more)
+    assert s.counts["simulated"] - before == 2 * 3  # 3 new seeds, each with and without the mechanism
+    bending = np.array([KIND_OF_TEST[k[0]] == "bending" for k in t.keys])
+    assert bending.any() and not np.allclose(many_se["agglomerates"][bending], few_se["agglomerates"][bending])
+    assert np.all(many["agglomerates"][~bending] == 0)  # the pile was not asked for
+    again = s.counts["simulated"]
+    signatures_of(s, runner, t, ["agglomerates"], quiet, kinds={"bending"}, more=more)
+    assert s.counts["simulated"] == again  # cached: nothing paid twice

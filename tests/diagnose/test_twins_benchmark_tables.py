@@ -70,13 +70,30 @@ def test_a_weighed_verdict_made_under_another_decide_rule_is_made_again(tmp_path
 
     from demcal.diagnose.decide import RULE as DECIDE
     from demcal.diagnose.locate import RULE
+    from demcal.diagnose.settle import RULE as SETTLE
     path = tmp_path / "diagnosis.json"
     path.write_text(json.dumps({"verdict": "named", "locate_rule": RULE}))
     assert "dAIC alone" in tw._made_under_another_rule(path)
     assert tw._stale_label(path) == " (rule 4 on dAIC alone)"
     path.write_text(json.dumps({"verdict": "no structural mismatch", "locate_rule": RULE}))
     assert tw._made_under_another_rule(path) is None and tw._stale_label(path) == ""
+    path.write_text(json.dumps({"verdict": "named", "locate_rule": RULE, "decide_rule": DECIDE}))
+    assert tw._made_under_another_rule(path) is None  # rule 5 acts on ties only: a name stands
+    path.write_text(json.dumps({"verdict": "tie", "locate_rule": RULE, "decide_rule": DECIDE,
+                                "settle_rule": SETTLE}))
+    assert tw._made_under_another_rule(path) is None
+
+
+def test_a_tie_made_before_rule_5_is_made_again(tmp_path):
+    """A tie from before rule 5 re-measured a tie's noisiest signature (2026-12-24) is made again."""
+    import json
+
+    from demcal.diagnose.decide import RULE as DECIDE
+    from demcal.diagnose.locate import RULE
+    path = tmp_path / "diagnosis.json"
     path.write_text(json.dumps({"verdict": "tie", "locate_rule": RULE, "decide_rule": DECIDE}))
+    assert tw._stale_label(path) == " (no rule 5)"
+    path.write_text(json.dumps({"verdict": "unexplained", "locate_rule": RULE, "decide_rule": DECIDE}))
     assert tw._made_under_another_rule(path) is None
 
 

@@ -94,6 +94,9 @@ class Decision:
     candidates: list[Candidate] = field(default_factory=list)
     separating_segment: str | None = None
     summary: str = ""
+    # a tie made by the draws alone: (mechanism, segment index) of its noisiest signature value on a
+    # flagged segment, the one more seeds would sharpen most (diagnosis.settle_ties); else None
+    noisiest: tuple[str, int] | None = None
 
 
 def _fit(r, se, J, lower, upper, s=None) -> Fit:
@@ -180,7 +183,12 @@ def decide(residual, se, names, *, baseline_sensitivity, baseline_lower, baselin
                  f"; {top.name} scores the better fit in {100 * other.best_wins:.0f} % of {TIE_DRAWS} draws of the "
                  f"signatures from their seed noise (naming needs {100 * TIE_WINS:.0f} %)")
         if other.best_wins is not None and top.d_aic - other.d_aic >= TIE_AIC:
-            noisy += _noisiest(signatures, signature_se, (top.name, other.name), flagged, names)
+            worst = noisiest(signatures, signature_se, (top.name, other.name), flagged)
+            if worst is not None:
+                share, m, k = worst
+                dec.noisiest = (m, k)
+                noisy += (f"; the noisiest signature value is {m}'s at {names[k]} (its se {100 * share:.0f} % of it): "
+                          f"more seeds of that signature may settle it without a new recording")
         dec.summary = (f"A tie: {top.name} (dAIC {top.d_aic:.1f}) and {other.name} ({other.d_aic:.1f}) explain the "
                        f"misfit alike{noisy}; the segment that separates them most is {dec.separating_segment}: "
                        f"record it (or more replicates of it) to decide.")
@@ -243,10 +251,10 @@ def _candidate(name, s, r, se, J, lower, upper, base: Fit, flagged, held, alpha)
                      "; ".join(reasons) if reasons else "passes every criterion")
 
 
-def _noisiest(signatures, signature_se, pair, flagged, names) -> str:
-    """When the draws alone make the tie: the signature value, on a flagged segment, whose seed
-    noise is the largest share of it (more seeds of that signature may settle the tie without a
-    new recording)."""
+def noisiest(signatures, signature_se, pair, flagged) -> tuple[float, str, int] | None:
+    """When the draws alone make the tie: (share, mechanism, segment index) of the signature value,
+    on a flagged segment, whose seed noise is the largest share of it (more seeds of that signature
+    may settle the tie without a new recording); None when no such value has any noise."""
     best = None
     for m in pair:
         s = np.asarray(signatures[m], float)
@@ -254,11 +262,8 @@ def _noisiest(signatures, signature_se, pair, flagged, names) -> str:
         for k in np.flatnonzero(np.asarray(flagged, bool) & (s != 0)):
             share = float(e[k] / abs(s[k]))
             if best is None or share > best[0]:
-                best = (share, m, names[k])
-    if best is None or best[0] <= 0:
-        return ""
-    return (f"; the noisiest signature value is {best[1]}'s at {best[2]} (its se {100 * best[0]:.0f} % of it): "
-            f"more seeds of that signature may settle it without a new recording")
+                best = (share, m, int(k))
+    return None if best is None or best[0] <= 0 else best
 
 
 def signature_draws(name: str, signature, signature_se) -> np.ndarray:

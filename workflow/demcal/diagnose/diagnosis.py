@@ -8,6 +8,8 @@ re-simulation -> write.
             candidate acting on a flagged test, on its other tests only where that can change
             the verdict (bounded_signatures); on the same seeds, cached in CACHE;
 3. decide   demcal.diagnose.decide's rule on the weighed segments, one test held out (evidence.py);
+            a tie the signatures' seed noise made measures its noisiest signature at more seeds and
+            decides again (demcal.diagnose.settle, rule 5);
 4. refit    the named mechanism (both, for a tie) at the decided strength and re-tuned baseline,
             simulated on the same seeds and located again; up to `refit_steps` Gauss-Newton steps
             while the flagged misfit is not yet halved;
@@ -31,6 +33,8 @@ from demcal.diagnose import evidence as ev
 from demcal.diagnose import signatures as sg
 from demcal.diagnose.locate import RULE as LOCATE_RULE
 from demcal.diagnose.decide import RULE as DECIDE_RULE
+from demcal.diagnose.settle import RULE as SETTLE_RULE
+from demcal.diagnose.settle import SETTLE_SEEDS_FACTOR, settle_ties
 from demcal.errors import UserError
 from demcal.files import write_json_atomic
 
@@ -202,38 +206,53 @@ def worth_measuring(s: Setup, t: ev.Table) -> tuple[list[str], dict[str, str]]:
     return keep, why
 
 
+def signature_seeds(s: Setup, m: str, kind: str, more: frozenset = frozenset()) -> list[int]:
+    """The seeds of m's signature on a test kind: the diagnosis' own, or (rule 5, settle_ties)
+    SETTLE_SEEDS_FACTOR times as many from the same base when (m, kind) is in `more`."""
+    from demcal.diagnose.simulate import seeds
+    if (m, kind) not in more:
+        return s.seeds
+    return seeds(SETTLE_SEEDS_FACTOR * len(s.seeds), s.seeds[0])
+
+
 def signatures_of(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], log,
-                  kinds: set | None = None) -> tuple[dict, dict, dict]:
+                  kinds: set | None = None, more: frozenset = frozenset()) -> tuple[dict, dict, dict]:
     """({mechanism: signature per unit strength on the table's segments}, {mechanism: its standard
     errors, same units}, {mechanism: notes}), on the tests of `kinds` only when given (0 on the
-    others), every run in one batch."""
+    others), every run in one batch; (mechanism, kind) pairs in `more` at more seeds (signature_seeds)."""
     from demcal.diagnose import twin_setting as ts
     kinds = s.kinds if kinds is None else kinds
     notes: dict = {}
-    batches = [pair for m in mechanisms
-               for per_kind in [sg.batches(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=kinds)]
+    parts = [(m, kind) for m in mechanisms for kind in sg.SETTINGS[m].tests if kind in kinds]
+    batches = [pair for m, kind in parts
+               for per_kind in [sg.batches(m, s.cfg, s.profile, s.levels, signature_seeds(s, m, kind, more), s.cache,
+                                           tests={kind})]
                for kind_pair in per_kind.values() for pair in kind_pair]
     log(f"stage 2/{STAGES}: signatures of {', '.join(mechanisms)}"
-        + ("" if kinds == s.kinds else f" on {', '.join(sorted(kinds))}"))
+        + ("" if kinds == s.kinds else f" on {', '.join(sorted(kinds))}")
+        + "".join(f"; {m} on {kind} at {len(signature_seeds(s, m, kind, more))} seeds" for m, kind in parts
+                  if (m, kind) in more))
     runner.run(batches, "signatures")
     sigs, ses = {}, {}
     for m in mechanisms:
-        rows = sg.measure(m, s.cfg, s.profile, s.levels, s.seeds, s.cache, tests=kinds, simulate=False, log=log)
+        rows = [r for mm, kind in parts if mm == m
+                for r in sg.measure(m, s.cfg, s.profile, s.levels, signature_seeds(s, m, kind, more), s.cache,
+                                    tests={kind}, simulate=False, log=log)]
         st = sg.SETTINGS[m]
         top = ts.documented_range(m)[1]
         # per unit of the parameter -> per unit strength (1 = the top of the documented range)
         sigs[m], missing = ev.line_up(t, rows, "per_unit", scale=top - st.off)
         ses[m], _ = ev.line_up(t, rows, "se", scale=(top - st.off) / (st.on - st.off))
-        for kind in set(st.tests) & kinds:
-            path = sg.signature_file(s.cache, m, kind, s.cfg, s.profile, s.levels, s.seeds)
-            if path.is_file():
+        for mm, kind in parts:
+            path = sg.signature_file(s.cache, m, kind, s.cfg, s.profile, s.levels, signature_seeds(s, m, kind, more))
+            if mm == m and path.is_file():
                 s.use(f for side in json.loads(path.read_text()).get("runs", {}).values() for f in side)
         notes[m] = [f"signature of {m} not measured at {x} (a seed had no value): taken as 0" for x in missing]
     return sigs, ses, notes
 
 
 def bounded_signatures(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[str], common: dict,
-                       log) -> tuple[dict, dict, list[str], dict]:
+                       log, more: frozenset = frozenset()) -> tuple[dict, dict, list[str], dict]:
     """The candidates' signatures, each test's paid only where it can change the verdict
     (docs/diagnosis.md, "Signatures only where they can change the verdict"): every candidate is
     measured first on the tests with a flagged segment; one acting on other tests too (a pile
@@ -243,13 +262,13 @@ def bounded_signatures(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[s
     from demcal.diagnose.decide import AIC_GAIN, TIE_AIC, TIE_WINS, signatures_that_matter
     flagged_kinds = flagged_test_kinds(t)
     known = np.array([KIND_OF_TEST[k[0]] in flagged_kinds for k in t.keys])
-    first, first_se, notes = signatures_of(s, runner, t, mechanisms, log, kinds=flagged_kinds)
+    first, first_se, notes = signatures_of(s, runner, t, mechanisms, log, kinds=flagged_kinds, more=more)
     others = {m: sorted((set(sg.SETTINGS[m].tests) & s.kinds) - flagged_kinds) for m in mechanisms}
 
     def completed(m):
         def run():
-            full, full_se, more = signatures_of(s, runner, t, [m], log)
-            notes[m] = more[m]
+            full, full_se, by_m = signatures_of(s, runner, t, [m], log, more=more)
+            notes[m] = by_m[m]
             return full[m], full_se[m]
         return run
 
@@ -420,7 +439,7 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
               "profile": s.profile, "levels": s.levels, "levels_file": str(o.levels), "seeds": s.seeds,
               "baseline_parameters": [p.name for p in s.params], "library": s.mechanisms,
               "cache": str(s.cache), "locate_rule": LOCATE_RULE,
-              "decide_rule": DECIDE_RULE}
+              "decide_rule": DECIDE_RULE, "settle_rule": SETTLE_RULE}
     after = None
     if o.locate_only or not located:
         result["verdict"] = "located only" if o.locate_only else "no structural mismatch"
@@ -430,6 +449,7 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
     else:
         J, notes = sensitivities(s, runner, t, base, log)
         result["notes"] += notes
+        settled_words: list[str] = []
         held_test = ev.held_out_test(t)
         common = dict(baseline_sensitivity=J, baseline_lower=[p.lower for p in s.params],
                       baseline_upper=[p.upper for p in s.params], flagged=t.flagged,
@@ -452,25 +472,50 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
                                + ": a parameter error, re-calibrate.")
         if dec.verdict not in (NO_MISMATCH, PARAMETER_ERROR):  # re-tuning alone does not absorb it
             measured, skipped = worth_measuring(s, t)
-            if not measured:
-                sigs, ses, notes, pruned = {}, {}, [], {}
-            elif o.all_signatures:
-                sigs, ses, by_m = signatures_of(s, runner, t, measured, log)
-                notes, pruned = [n for m in sigs for n in by_m[m]], {}
-            else:
-                sigs, ses, notes, pruned = bounded_signatures(s, runner, t, measured, common, log)
-            result["not_measured"] = {**skipped, **pruned}
-            result["notes"] += notes
+            weighed = {"notes": [], "pruned": {}, "paid": []}
+
+            def measure(more=frozenset()):
+                n0 = s.counts["simulated"]
+                if not measured:
+                    sigs, ses, notes, pruned = {}, {}, [], {}
+                elif o.all_signatures:
+                    sigs, ses, by_m = signatures_of(s, runner, t, measured, log, more=more)
+                    notes, pruned = [n for m in sigs for n in by_m[m]], {}
+                else:
+                    sigs, ses, notes, pruned = bounded_signatures(s, runner, t, measured, common, log, more=more)
+                weighed.update(notes=notes, pruned=pruned)
+                weighed["paid"].append(s.counts["simulated"] - n0)
+                return sigs, ses
+
+            def decide_on(sigs, ses):
+                return decide(t.residual, t.se, t.names, signatures=sigs, signature_se=ses, **common)
+
+            sigs, ses = measure()
             log(f"stage 3/{STAGES}: deciding among {', '.join(sigs) or 'no candidate'} on {len(t.keys)} segments "
                 f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
-            dec = decide(t.residual, t.se, t.names, signatures=sigs, signature_se=ses, **common)
+            dec = decide_on(sigs, ses)
+            dec, sigs, ses, rounds, _ = settle_ties(dec, sigs, ses, kind_of=lambda k: KIND_OF_TEST[t.keys[k][0]],
+                                                    measure=measure, decide_again=decide_on, log=log)
+            if rounds:
+                for r, paid in zip(rounds, weighed["paid"][1:]):
+                    r["runs_simulated"] = paid
+                result["settled"] = rounds
+                settled_words = [
+                    f"A tie made by the signatures' seed noise ({r['before']['summary'].split(';')[0][len('A tie: '):]}) "
+                    f"was measured again: {r['mechanism']}'s {r['kind']} signature at {SETTLE_SEEDS_FACTOR} x "
+                    f"{len(s.seeds)} seeds ({r['runs_simulated']} runs), its noisiest value "
+                    f"{r['before']['signature']:.3g} (se {r['before']['se']:.2g}) -> {r['after']['signature']:.3g} "
+                    f"(se {r['after']['se']:.2g}); the verdict is then {r['after']['verdict']}"
+                    + (f" ({r['after']['mechanism']})." if r["after"]["mechanism"] else ".") for r in rounds]
+            result["not_measured"] = {**skipped, **weighed["pruned"]}
+            result["notes"] += weighed["notes"]
         else:
             log(f"stage 3/{STAGES}: {dec.verdict}: no signature needed")
         result["verdict"], result["mechanism"] = dec.verdict, dec.mechanism
         result["candidates"] = [_candidate_dict(s, t, J, sigs, c) for c in dec.candidates]
         result["baseline_refit"] = {"chi2_linear": dec.baseline.chi2, "coded": dec.baseline.baseline_step.tolist()}
         result["separating_segment"] = dec.separating_segment
-        words = text + [dec.summary] + cannot_tell(s, t, rows)
+        words = text + settled_words + [dec.summary] + cannot_tell(s, t, rows)
         refits = [c for c in dec.candidates if c.accepted][: (2 if dec.verdict == TIE else 1)] \
             if dec.verdict in (NAMED, TIE) else []
         for c in refits:
