@@ -235,7 +235,7 @@ def run_case(case: str, out: Path, jobs: int, seeds: int, log, draw: Draw = SHAR
         return None
     stale = _made_under_another_rule(diag / "diagnosis.json")
     if stale:  # a locate rule change can change the verdict: the diagnosis again, on its cached runs
-        log(f"{case}: its {draw.folder} was made under another locate rule ({stale}); diagnosing again")
+        log(f"{case}: its {draw.folder} was made under another rule ({stale}); diagnosing again")
         shutil.rmtree(diag)
     if not (diag / "diagnosis.json").is_file():
         before = [times.get(draw.prefix + k, 0.0) if stale else 0.0 for k in ("diagnosis_wall_s", "diagnosis_cpu_s")]
