@@ -286,6 +286,42 @@ def bounded_signatures(s: Setup, runner: Runner, t: ev.Table, mechanisms: list[s
     return sigs, ses, [n for m in sigs for n in notes[m]], why
 
 
+def decide_with_signatures(s: Setup, runner: Runner, t: ev.Table, common: dict, o: Options, log):
+    """Stages 2 (signatures) and 3 (decide, rule 5 included) once re-tuning alone does not absorb
+    the misfit. Returns (decision, signatures, their se, {notes, not_measured, settled})."""
+    from demcal.diagnose.decide import decide
+    measured, skipped = worth_measuring(s, t)
+    weighed = {"notes": [], "pruned": {}, "paid": []}
+
+    def measure(more=frozenset()):
+        n0 = s.counts["simulated"]
+        if not measured:
+            sigs, ses, notes, pruned = {}, {}, [], {}
+        elif o.all_signatures:
+            sigs, ses, by_m = signatures_of(s, runner, t, measured, log, more=more)
+            notes, pruned = [n for m in sigs for n in by_m[m]], {}
+        else:
+            sigs, ses, notes, pruned = bounded_signatures(s, runner, t, measured, common, log, more=more)
+        weighed.update(notes=notes, pruned=pruned)
+        weighed["paid"].append(s.counts["simulated"] - n0)
+        return sigs, ses
+
+    def decide_on(sigs, ses):
+        return decide(t.residual, t.se, t.names, signatures=sigs, signature_se=ses, **common)
+
+    sigs, ses = measure()
+    held_test = ev.held_out_test(t)
+    log(f"stage 3/{STAGES}: deciding among {', '.join(sigs) or 'no candidate'} on {len(t.keys)} segments "
+        f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
+    dec = decide_on(sigs, ses)
+    dec, sigs, ses, rounds, _ = settle_ties(dec, sigs, ses, kind_of=lambda k: KIND_OF_TEST[t.keys[k][0]],
+                                            measure=measure, decide_again=decide_on, log=log)
+    for r, paid in zip(rounds, weighed["paid"][1:]):
+        r["runs_simulated"] = paid
+    return dec, sigs, ses, {"notes": weighed["notes"], "not_measured": {**skipped, **weighed["pruned"]},
+                            "settled": rounds}
+
+
 def entry_at(m: str, strength: float) -> dict | None:
     """The mechanism's entry at a strength on the signature's own setting (its other settings kept),
     the main parameter at off + strength (top - off)."""
@@ -471,43 +507,17 @@ def diagnose(o: Options, *, simulate=None, log=print) -> dict:
                                f"at " + ", ".join(f"{k} {v:.4g}" for k, v in hist[-1]["baseline"].items())
                                + ": a parameter error, re-calibrate.")
         if dec.verdict not in (NO_MISMATCH, PARAMETER_ERROR):  # re-tuning alone does not absorb it
-            measured, skipped = worth_measuring(s, t)
-            weighed = {"notes": [], "pruned": {}, "paid": []}
-
-            def measure(more=frozenset()):
-                n0 = s.counts["simulated"]
-                if not measured:
-                    sigs, ses, notes, pruned = {}, {}, [], {}
-                elif o.all_signatures:
-                    sigs, ses, by_m = signatures_of(s, runner, t, measured, log, more=more)
-                    notes, pruned = [n for m in sigs for n in by_m[m]], {}
-                else:
-                    sigs, ses, notes, pruned = bounded_signatures(s, runner, t, measured, common, log, more=more)
-                weighed.update(notes=notes, pruned=pruned)
-                weighed["paid"].append(s.counts["simulated"] - n0)
-                return sigs, ses
-
-            def decide_on(sigs, ses):
-                return decide(t.residual, t.se, t.names, signatures=sigs, signature_se=ses, **common)
-
-            sigs, ses = measure()
-            log(f"stage 3/{STAGES}: deciding among {', '.join(sigs) or 'no candidate'} on {len(t.keys)} segments "
-                f"({int(t.flagged.sum())} flagged), held out: {held_test or 'none (one test only)'}")
-            dec = decide_on(sigs, ses)
-            dec, sigs, ses, rounds, _ = settle_ties(dec, sigs, ses, kind_of=lambda k: KIND_OF_TEST[t.keys[k][0]],
-                                                    measure=measure, decide_again=decide_on, log=log)
-            if rounds:
-                for r, paid in zip(rounds, weighed["paid"][1:]):
-                    r["runs_simulated"] = paid
-                result["settled"] = rounds
+            dec, sigs, ses, weighed = decide_with_signatures(s, runner, t, common, o, log)
+            if weighed["settled"]:
+                result["settled"] = weighed["settled"]
                 settled_words = [
                     f"A tie made by the signatures' seed noise ({r['before']['summary'].split(';')[0][len('A tie: '):]}) "
                     f"was measured again: {r['mechanism']}'s {r['kind']} signature at {SETTLE_SEEDS_FACTOR} x "
                     f"{len(s.seeds)} seeds ({r['runs_simulated']} runs), its noisiest value "
                     f"{r['before']['signature']:.3g} (se {r['before']['se']:.2g}) -> {r['after']['signature']:.3g} "
                     f"(se {r['after']['se']:.2g}); the verdict is then {r['after']['verdict']}"
-                    + (f" ({r['after']['mechanism']})." if r["after"]["mechanism"] else ".") for r in rounds]
-            result["not_measured"] = {**skipped, **weighed["pruned"]}
+                    + (f" ({r['after']['mechanism']})." if r["after"]["mechanism"] else ".") for r in weighed["settled"]]
+            result["not_measured"] = weighed["not_measured"]
             result["notes"] += weighed["notes"]
         else:
             log(f"stage 3/{STAGES}: {dec.verdict}: no signature needed")
