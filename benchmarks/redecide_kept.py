@@ -48,29 +48,41 @@ def here(path: str) -> Path:
     raise SystemExit(f"{path}: recorded by the kept diagnosis, not found here")
 
 
-def redecide(folder: Path, cache: Path) -> dict:
+def setup(folder: Path, cache: Path, out: Path, simulate=refuse):
+    """A kept diagnosis' stages 1-2 again (locate, sensitivities) on the cache: (kept diagnosis.json,
+    Options, Setup, Runner, table, baseline folders, decide's common arguments or None when nothing
+    is located). simulate: refuse (default: cached runs only) or None (YADE)."""
     from demcal.diagnose import diagnosis as dg
     from demcal.diagnose import evidence as ev
-    from demcal.diagnose import settle
-    from demcal.diagnose.decide import NO_MISMATCH, PARAMETER_ERROR, decide
     kept = json.loads((folder / "diagnosis.json").read_text())
     quiet = lambda m: None  # noqa: E731
+    o = dg.Options(recordings=folder.parent / "recordings", out=out, config=here(kept["config"]),
+                   profile=kept["profile"], levels=here(kept["levels_file"]), seeds=len(kept["seeds"]),
+                   seed_base=kept["seeds"][0], cache=cache, jobs=2)
+    s = dg.prepare(o, quiet)
+    runner = dg.Runner(s, o, quiet if simulate is refuse else print, simulate)
+    base = dg.baseline_folders(s, runner)
+    t = ev.table(dg._located(s, base, o.alpha, quiet)[0])
+    if not t.flagged.any():
+        return kept, o, s, runner, t, base, None
+    J, _ = dg.sensitivities(s, runner, t, base, quiet)
+    held = ev.held_out_test(t)
+    common = dict(baseline_sensitivity=J, baseline_lower=[p.lower for p in s.params],
+                  baseline_upper=[p.upper for p in s.params], flagged=t.flagged,
+                  held_out=None if held is None else t.mask(held), alpha=o.alpha)
+    return kept, o, s, runner, t, base, common
+
+
+def redecide(folder: Path, cache: Path) -> dict:
+    from demcal.diagnose import diagnosis as dg
+    from demcal.diagnose import settle
+    from demcal.diagnose.decide import NO_MISMATCH, PARAMETER_ERROR, decide
+    quiet = lambda m: None  # noqa: E731
     with tempfile.TemporaryDirectory() as tmp:
-        o = dg.Options(recordings=folder.parent / "recordings", out=Path(tmp), config=here(kept["config"]),
-                       profile=kept["profile"], levels=here(kept["levels_file"]), seeds=len(kept["seeds"]),
-                       seed_base=kept["seeds"][0], cache=cache, jobs=1)
-        s = dg.prepare(o, quiet)
-        runner = dg.Runner(s, o, quiet, refuse)
-        base = dg.baseline_folders(s, runner)
-        t = ev.table(dg._located(s, base, o.alpha, quiet)[0])
+        kept, o, s, runner, t, base, common = setup(folder, cache, Path(tmp))
         out = {"case": folder.parent.name, "draw": folder.name, "kept": kept["verdict"], "kept_mechanism": kept["mechanism"]}
-        if not t.flagged.any():
+        if common is None:
             return {**out, "now": NO_MISMATCH, "mechanism": None, "note": "nothing located"}
-        J, _ = dg.sensitivities(s, runner, t, base, quiet)
-        held = ev.held_out_test(t)
-        common = dict(baseline_sensitivity=J, baseline_lower=[p.lower for p in s.params],
-                      baseline_upper=[p.upper for p in s.params], flagged=t.flagged,
-                      held_out=None if held is None else t.mask(held), alpha=o.alpha)
         first = decide(t.residual, t.se, t.names, signatures={}, **common)
         if first.verdict in (NO_MISMATCH, PARAMETER_ERROR) or kept["verdict"] == PARAMETER_ERROR:
             return {**out, "now": first.verdict if first.verdict in (NO_MISMATCH, PARAMETER_ERROR) else kept["verdict"],

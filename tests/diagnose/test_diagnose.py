@@ -211,3 +211,26 @@ def test_a_signature_at_more_seeds_pays_only_its_new_seeds_and_keeps_the_first_o
     again = s.counts["simulated"]
     signatures_of(s, runner, t, ["agglomerates"], quiet, kinds={"bending"}, more=more)
     assert s.counts["simulated"] == again  # cached: nothing paid twice
+
+
+def test_a_concealed_signature_hides_the_headline_numbers_and_keeps_the_rest(agglomerated, tmp_path):
+    """demcal.diagnose.concealed on the fake (angle +10 deg and peak +30 % per unit strength): at
+    S_c the secant loops move X9 and force_factor until the mean angle and the peak match the
+    baseline again, so the concealed signature is ~0 there, while the plain one is not."""
+    from demcal.diagnose.concealed import S_C, concealed_signature
+    from demcal.diagnose.diagnosis import Runner, _located, baseline_folders, prepare, signatures_of
+    tmp, rec, *_ = agglomerated
+    quiet = lambda m: None  # noqa: E731
+    o = options(tmp, rec, out=tmp_path / "concealed")
+    s = prepare(o, quiet)
+    runner = Runner(s, o, quiet, twin_fakes.fake_simulate)
+    base = baseline_folders(s, runner)
+    t = ev.table(_located(s, base, o.alpha, quiet)[0])
+    sig, se, record = concealed_signature(s, runner, t, "agglomerates", base, quiet)
+    plain, _, _ = signatures_of(s, runner, t, ["agglomerates"], quiet)
+    angle = t.keys.index(("pile", "repose angle"))
+    assert record["angle"]["converged"] and record["levels"]["X9"] < s.levels["X9"]  # steeper piles hidden
+    assert record["peak"]["converged"] and record["peak"]["to"] < record["peak"]["from"]  # stronger mats hidden
+    tol = record["angle"]["tolerance"] / S_C
+    assert abs(sig[angle]) <= tol + 1e-9 and abs(plain["agglomerates"][angle]) > 3 * tol
+    assert np.all(np.isfinite(se)) and se[angle] > 0
