@@ -53,16 +53,24 @@ def test_the_draws_are_the_same_on_every_call():
     assert one == two and one[1] is not None
 
 
+def rival_sharing_case(rng, noise: float):
+    """(se, J, true signatures, their se, residual): the true mechanism at 0.6 of its signature, a
+    rival sharing its largest segment, signature errors `noise` x (0.25 of the value + 0.3 of the
+    segment noise)."""
+    se, J, sigs = library(rng)
+    big = int(np.argmax(np.abs(sigs[TRUE])))
+    sigs[RIVAL][big] = sigs[TRUE][big] * rng.uniform(0.8, 1.2)
+    sse = {m: noise * (0.25 * np.abs(s) + 0.3 * se * (s != 0)) for m, s in sigs.items()}
+    r = J @ rng.uniform(-0.5, 0.5, P) + 0.6 * sigs[TRUE] + rng.normal(0.0, se)
+    return se, J, sigs, sse, r
+
+
 def mimic(draw: int, use_se: bool):
     """A hidden mechanism whose signature is known only through a noisy paired difference, and a
     rival that shares its largest segment (as hold relaxation shares the hold decay with capillary
     bridges): the measured signatures are the true ones plus their own sampling error."""
     rng = np.random.default_rng(7000 + draw)
-    se, J, sigs = library(rng)
-    big = int(np.argmax(np.abs(sigs[TRUE])))
-    sigs[RIVAL][big] = sigs[TRUE][big] * rng.uniform(0.8, 1.2)
-    sse = {m: 0.25 * np.abs(s) + 0.3 * se * (s != 0) for m, s in sigs.items()}
-    r = J @ rng.uniform(-0.5, 0.5, P) + 0.6 * sigs[TRUE] + rng.normal(0.0, se)
+    se, J, sigs, sse, r = rival_sharing_case(rng, 1.0)
     measured = {m: s + rng.normal(0.0, sse[m]) for m, s in sigs.items()}
     return decide(r, se, NAMES, baseline_sensitivity=J, baseline_lower=LOWER, baseline_upper=UPPER,
                   signatures=measured, flagged=np.abs(r / se) > 2.5, held_out=held_mask(),

@@ -10,8 +10,8 @@ import numpy as np
 from demcal.diagnose.decide import NAMED, TIE, TIE_AIC, decide
 from demcal.diagnose.settle import SETTLE_ROUNDS, SETTLE_SEEDS_FACTOR, settle_ties
 
-from .test_decide import LOWER, NAMES, N, P, UPPER, held_mask, library
-from .test_decide_draws import RIVAL, TRUE, two_candidates
+from .test_decide import LOWER, NAMES, N, UPPER, held_mask
+from .test_decide_draws import TRUE, rival_sharing_case, two_candidates
 
 
 def kind_of(k: int) -> str:
@@ -96,11 +96,7 @@ def family(draw: int):
     re-measured at twice the seeds: the mean of the first seeds' error and as many new seeds', as
     the paired differences of 2N seeds give it (se / sqrt 2)."""
     rng = np.random.default_rng(9100 + draw)
-    se, J, sigs = library(rng)
-    big = int(np.argmax(np.abs(sigs[TRUE])))
-    sigs[RIVAL][big] = sigs[TRUE][big] * rng.uniform(0.8, 1.2)
-    sse = {m: 0.5 * np.abs(s) + 0.6 * se * (s != 0) for m, s in sigs.items()}
-    r = J @ rng.uniform(-0.5, 0.5, P) + 0.6 * sigs[TRUE] + rng.normal(0.0, se)
+    se, J, sigs, sse, r = rival_sharing_case(rng, 2.0)
     first = {m: rng.normal(0.0, sse[m]) for m in sigs}
     second = {m: rng.normal(0.0, sse[m]) for m in sigs}
     kw = dict(baseline_sensitivity=J, baseline_lower=LOWER, baseline_upper=UPPER, signatures={},
