@@ -6,6 +6,7 @@ verified error. Printing, never asserting.
     .venv/bin/python benchmarks/time_to_calibration.py [--config config/tiny.yaml] [--repeats 3]
         [--methods pb_bbd bbd_replicates sequential sequential_expensive multifidelity] [--jobs 2]
         [--expensive-lift-factor 30] [--out DIR] [--table-only]
+        [--parallel N] [--snakemake-args "--workflow-profile profiles/slurm"]
 
 Methods (calibration.method and what it changes in the config):
   pb_bbd                the paper's path: PB screen -> Box-Behnken -> optimum -> verification -> refine
@@ -25,6 +26,11 @@ CPU seconds are the YADE processes' own (result.json simulation.cpu_time_s) of t
 calibration used (every stage before the verdict; the bending verification after it is not counted).
 Writes DIR/table.csv and DIR/table.md.
 
+On a cluster (docs/slurm.md): `--snakemake-args "--workflow-profile profiles/slurm"` hands every
+repeat's simulations to SLURM (the profile's `jobs` then bounds each repeat's jobs; `--jobs` still
+sets the search's batch, so the configs and kept rows are the same as on 2 cores) and `--parallel N`
+runs N repeats' Snakemake processes at once (each in its own folder, so they share nothing).
+
 Sessions start on a bare machine and a repeat costs ~1 h on 2 cores, so every finished repeat is
 kept in the repository (--keep, default KEPT below, one folder per base config): its row
 (row.json, with the merged study config's hash and the code commit), study.yaml, and the small
@@ -36,9 +42,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import shlex
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import yaml
@@ -116,15 +124,21 @@ def run_seconds(workdir: Path) -> tuple[float, float, int]:
     return cpu, wall, missing
 
 
-def run_repeat(base: Path, method: str, r: int, out: Path, jobs: int, log, lift_factor: float = 30.0) -> dict | None:
+def snakemake_command(wd: Path, cfgfile: Path, jobs: int, extra: list[str] | None = None) -> list[str]:
+    """One repeat's Snakemake call: local `-j jobs`, or `extra` (e.g. a SLURM workflow profile) in its place."""
+    return [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(wd), "--configfile", str(cfgfile),
+            *(extra if extra else [f"-j{jobs}"]), "--rerun-incomplete", "results/calibrated/calibration.json"]
+
+
+def run_repeat(base: Path, method: str, r: int, out: Path, jobs: int, log, lift_factor: float = 30.0,
+               extra: list[str] | None = None) -> dict | None:
     wd = out / f"{method}-{r}"
     wd.mkdir(parents=True, exist_ok=True)
     cal = wd / "results" / "calibrated" / "calibration.json"
     if not cal.is_file():
         cfgfile = wd / "study.yaml"
         cfgfile.write_text(yaml.safe_dump(repeat_config(base, method, r, jobs, lift_factor), sort_keys=False))
-        cmd = [str(SNAKEMAKE), "-s", str(ROOT / "Snakefile"), "--directory", str(wd), "--configfile", str(cfgfile),
-               f"-j{jobs}", "--rerun-incomplete", "results/calibrated/calibration.json"]
+        cmd = snakemake_command(wd, cfgfile, jobs, extra)
         log(" ".join(cmd))
         res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
         (wd / "snakemake.log").write_text(res.stdout + res.stderr)
@@ -213,7 +227,15 @@ def main(argv=None) -> int:
     ap.add_argument("--table-only", action="store_true", help="the table of the finished repeats, no simulation")
     ap.add_argument("--keep", default=None, help=f"kept folder of finished repeats (default {KEPT.relative_to(ROOT)}/CONFIG)")
     ap.add_argument("--no-keep", action="store_true", help="neither read nor write kept repeats")
+    ap.add_argument("--parallel", type=int, default=1,
+                    help="repeats run at once (default 1; more only where their runs go to a cluster)")
+    ap.add_argument("--snakemake-args", default="",
+                    help="arguments for every repeat's Snakemake in place of -j JOBS, e.g. "
+                         "'--workflow-profile profiles/slurm'")
     a = ap.parse_args(argv)
+    if a.parallel < 1:
+        ap.error(f"--parallel must be at least 1, got {a.parallel}")
+    extra = shlex.split(a.snakemake_args)
     out, base = Path(a.out), Path(a.config).resolve()
     out.mkdir(parents=True, exist_ok=True)
     kept = None if a.no_keep else (Path(a.keep) if a.keep else KEPT / base.stem)
@@ -224,24 +246,28 @@ def main(argv=None) -> int:
 
     # the code a repeat runs: HEAD when this benchmark starts (recorded with each kept row)
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
-    rows = []
-    for m in a.methods:
-        for r in range(a.repeats):
-            wd = out / f"{m}-{r}"
-            chash = config_hash(repeat_config(base, m, r, a.jobs, a.expensive_lift_factor))
-            # a kept row stays as kept (its code commit is the one it was run at)
-            got = None if kept is None else kept_row(kept, m, r, chash)
-            if got:
-                log(f"{m}-{r}: kept in {kept}")
-            elif a.table_only:
-                got = row(m, r, wd)
-            else:
-                got = run_repeat(base, m, r, out, a.jobs, log, a.expensive_lift_factor)
-                if got and kept is not None:
-                    keep_repeat(kept, wd, got, chash, commit)
-            if got:
-                rows.append(got)
-                log(f"{m}-{r}: {got['status']}, {got['dem_runs']} runs, {got['cpu_s']} CPU s")
+
+    def one(m: str, r: int) -> dict | None:
+        wd = out / f"{m}-{r}"
+        chash = config_hash(repeat_config(base, m, r, a.jobs, a.expensive_lift_factor))
+        # a kept row stays as kept (its code commit is the one it was run at)
+        got = None if kept is None else kept_row(kept, m, r, chash)
+        if got:
+            log(f"{m}-{r}: kept in {kept}")
+        elif a.table_only:
+            got = row(m, r, wd)
+        else:
+            got = run_repeat(base, m, r, out, a.jobs, log, a.expensive_lift_factor, extra)
+            if got and kept is not None:
+                keep_repeat(kept, wd, got, chash, commit)
+        if got:
+            log(f"{m}-{r}: {got['status']}, {got['dem_runs']} runs, {got['cpu_s']} CPU s")
+        return got
+
+    todo = [(m, r) for m in a.methods for r in range(a.repeats)]
+    # threads only wait on Snakemake processes; the table keeps the methods' and repeats' order
+    with ThreadPoolExecutor(max_workers=a.parallel) as pool:
+        rows = [got for got in pool.map(lambda mr: one(*mr), todo) if got]
     if not rows:
         print("no finished repeat")
         return 0

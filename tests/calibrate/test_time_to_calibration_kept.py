@@ -35,3 +35,54 @@ def test_a_kept_repeat_is_read_back_only_for_its_own_config(tmp_path):
     assert ttc.kept_row(kept, "sequential", 0, "abc") == json.loads(json.dumps(got))
     assert ttc.kept_row(kept, "sequential", 0, "other") is None  # another config: run again
     assert ttc.kept_row(kept, "sequential", 1, "abc") is None
+
+
+FAKE_SNAKEMAKE = '''#!{python}
+"""Stands in for snakemake: records its arguments, waits (up to 60 s) until every repeat of the
+call has started (a barrier: repeats run one after another would never all be there), then writes
+the calibration.json a finished repeat leaves."""
+import json, sys, time
+from pathlib import Path
+args = sys.argv[1:]
+wd = Path(args[args.index("--directory") + 1])
+(wd / "args.json").write_text(json.dumps(args))
+(wd.parent / ("started-" + wd.name)).touch()
+deadline = time.time() + 60
+while len(list(wd.parent.glob("started-*"))) < {n} and time.time() < deadline:
+    time.sleep(0.05)
+if len(list(wd.parent.glob("started-*"))) < {n}:
+    sys.exit("the other repeats never started")
+(wd / "results" / "calibrated").mkdir(parents=True, exist_ok=True)
+(wd / "results" / "calibrated" / "calibration.json").write_text(json.dumps({{"status": "calibrated", "dem_runs": 9}}))
+'''
+
+
+def test_parallel_repeats_run_at_once_and_take_the_cluster_arguments(tmp_path, monkeypatch):
+    fake = tmp_path / "snakemake"
+    fake.write_text(FAKE_SNAKEMAKE.format(python=sys.executable, n=3))
+    fake.chmod(0o755)
+    monkeypatch.setattr(ttc, "SNAKEMAKE", fake)
+    out = tmp_path / "out"
+    assert ttc.main(["--config", str(BASE), "--methods", "pb_bbd", "sequential", "--repeats", "2", "--no-keep",
+                     "--out", str(out), "--parallel", "3",
+                     "--snakemake-args", "--workflow-profile profiles/slurm --jobs 40"]) == 0
+    rows = (out / "table.csv").read_text().splitlines()
+    # all four finished (three at once, the barrier), in the methods' and repeats' order
+    assert [r.split(",")[:3] for r in rows[1:]] == [["pb_bbd", "0", "calibrated"], ["pb_bbd", "1", "calibrated"],
+                                                   ["sequential", "0", "calibrated"], ["sequential", "1", "calibrated"]]
+    args = json.loads((out / "sequential-1" / "args.json").read_text())
+    assert args[args.index("--workflow-profile") + 1] == "profiles/slurm" and "--jobs" in args
+    assert not any(a.startswith("-j") and a != "--jobs" for a in args)  # the cluster's arguments replace -j
+    # the search's batch is still --jobs' (2): the same study config as on 2 cores
+    assert "batch: 2" in (out / "sequential-1" / "study.yaml").read_text()
+
+
+def test_a_local_repeat_runs_with_the_jobs_option(tmp_path, monkeypatch):
+    fake = tmp_path / "snakemake"
+    fake.write_text(FAKE_SNAKEMAKE.format(python=sys.executable, n=1))
+    fake.chmod(0o755)
+    monkeypatch.setattr(ttc, "SNAKEMAKE", fake)
+    out = tmp_path / "out"
+    assert ttc.main(["--config", str(BASE), "--methods", "pb_bbd", "--repeats", "2", "--no-keep", "--out", str(out)]) == 0
+    args = json.loads((out / "pb_bbd-1" / "args.json").read_text())
+    assert "-j2" in args
