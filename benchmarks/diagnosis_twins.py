@@ -263,14 +263,14 @@ def _made_under_another_rule(path: Path) -> str | None:
     """The locate rule, or for a verdict that weighed candidates the decide rule (for a tie, also
     rule 5's), a finished diagnosis was made under, when it is not the current one."""
     from demcal.diagnose.decide import RULE as DECIDE
-    from demcal.diagnose.locate import RULE
+    from demcal.diagnose.locate import EARLIER, RULE
     from demcal.diagnose.settle import RULE as SETTLE
     if not path.is_file():
         return None
     d = json.loads(path.read_text())
     made = d.get("locate_rule", "Holm over every test, until 2026-12-24")
     if made != RULE:
-        return made
+        return EARLIER.get(made, made)
     decided = d.get("decide_rule", "rule 4 on dAIC alone, until 2026-12-24")
     if d.get("verdict") in WEIGHED and decided != DECIDE:
         return decided

@@ -43,7 +43,8 @@ def test_compression_phases_mapped_and_bonded_hold_dropped(tmp_path):
     assert len(c.time_s) == (raw.phase != "bonded-hold").sum()
     hold = raw[raw.phase == "hold"].force_N.to_numpy()
     segs = {s.name: s for s in compression_segments([c, c], [c])}
-    assert segs["force decay during the hold"].sim[0] == pytest.approx((hold[0] - hold[-1]) / hold[0])
+    k = max(1, len(hold) // 10)  # the hold's first and last tenth (compression.HOLD_WINDOW)
+    assert segs["force decay during the hold"].sim[0] == pytest.approx((hold[:k].mean() - hold[-k:].mean()) / hold[:k].mean())
     assert segs["peak force"].sim[0] == pytest.approx(raw[raw.phase == "compress"].force_N.max())  # N as written
     assert segs["unloading slope"].sim[0] > 0  # fraction of the unloading force lost per metre
 

@@ -54,13 +54,16 @@ def test_a_diagnosis_made_under_another_locate_rule_is_made_again(tmp_path):
     current rule (2026-12-24: Tarone's family replaced Holm over every test)."""
     import json
 
-    from demcal.diagnose.locate import RULE
+    from demcal.diagnose.locate import EARLIER, RULE
     path = tmp_path / "diagnosis.json"
     assert tw._made_under_another_rule(path) is None  # not made yet: simply made
     path.write_text(json.dumps({"verdict": "no structural mismatch"}))  # before the rule was recorded
     assert "until 2026-12-24" in tw._made_under_another_rule(path)
     path.write_text(json.dumps({"verdict": "no structural mismatch", "locate_rule": RULE}))
     assert tw._made_under_another_rule(path) is None
+    # Tarone's family with the hold decay from two samples (until the evening of 2026-12-24)
+    path.write_text(json.dumps({"verdict": "named", "locate_rule": next(iter(EARLIER))}))
+    assert tw._stale_label(path) == " (hold decay from two samples)"
 
 
 def test_a_weighed_verdict_made_under_another_decide_rule_is_made_again(tmp_path):

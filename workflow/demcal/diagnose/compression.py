@@ -13,6 +13,10 @@ import numpy as np
 from demcal.diagnose.segments import Segment, check_replicates, on_grid, slope
 
 LOW, HIGH = 0.1, 0.9
+# the hold's force at its start and end: the mean over this share of its samples. One sample each
+# measured the load cell's noise and the ~1-sample transient at the ram stop more than the force
+# lost while the ram is held (docs/diagnosis.md, "The hold decay from the hold's first and last tenth")
+HOLD_WINDOW = 0.1
 SPRINGBACK_FORCE = 0.01  # the mat is free once the force is under 1 % of the force at unloading
 
 
@@ -36,9 +40,16 @@ def _unloading(c):
     return slope(d[band], f[band] / f[0])
 
 
+def _hold_ends(f) -> tuple[float, float]:
+    """(mean force over the hold's first HOLD_WINDOW of samples, over its last), at least one sample each."""
+    k = max(1, int(HOLD_WINDOW * len(f)))
+    return float(np.mean(f[:k])), float(np.mean(f[-k:]))
+
+
 def _decay(c):
     _, _, f = _phase(c, "hold")
-    return float((f[0] - f[-1]) / f[0])
+    first, last = _hold_ends(f)
+    return (first - last) / first
 
 
 def _free_point(c) -> tuple[float, float]:
@@ -102,8 +113,9 @@ def compression_segments(sim_curves, rec_curves) -> list[Segment]:
     if has("hold"):
         def hold(c):
             t, _, f = _phase(c, "hold")
-            return t - t[0], f / f[0]
-        out.append(seg("force decay during the hold", "fraction of the force lost while the ram is held still",
+            return t - t[0], f / _hold_ends(f)[0]
+        out.append(seg("force decay during the hold", "fraction of the force lost while the ram is held still "
+                       f"(mean force over the hold's first and last {HOLD_WINDOW:.0%})",
                        "1", _decay, hold, up="relaxing more", down="relaxing less"))
     if has("hold") and has("unload"):
         def unload(c):

@@ -31,7 +31,10 @@ from demcal.diagnose.segments import Segment
 RESIDUAL, RUNS = "standardised residual", "runs test"
 # which family the correction runs over; recorded in diagnosis.json so that a result made under
 # another rule is recognised (benchmarks/diagnosis_twins.py reruns those)
-RULE = "correction over the tests that can reach significance (Tarone), since 2026-12-24"
+RULE = "Tarone's family, the hold decay from the hold's first and last tenth, since 2026-12-24"
+# earlier rules as diagnosis.json recorded them -> what was different, for a table's stale label
+EARLIER = {"correction over the tests that can reach significance (Tarone), since 2026-12-24":
+           "hold decay from two samples, until 2026-12-24"}
 
 
 def scalar_segment(test: str, name: str, words: str, unit: str, sim_values, measured) -> Segment:
