@@ -19,6 +19,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 import subprocess
 import tarfile
 import tempfile
@@ -123,7 +124,10 @@ def pack(cache: Path, out: Path, *, code_commit: str | None = None, repo: Path |
         groups.setdefault(_group(folder.relative_to(cache)), []).append((folder, result))
     out.mkdir(parents=True, exist_ok=True)
     for group, runs in sorted(groups.items()):
-        with tarfile.open(out / f"{group}.tar.xz", "w:xz") as tar:
+        # written beside and then renamed over the old one: a reader (or a `git add` while a
+        # benchmark repacks) sees the old archive or the new one, never half of one (2026-12-24)
+        part = out / f"{group}.tar.xz.part"
+        with tarfile.open(part, "w:xz") as tar:
             for folder, result in runs:
                 rel = folder.relative_to(cache).as_posix()
                 for name in KEPT:
@@ -131,9 +135,11 @@ def pack(cache: Path, out: Path, *, code_commit: str | None = None, repo: Path |
                         _add(tar, f"{rel}/{name}", (json.dumps(result, indent=1) + "\n").encode())
                     elif (folder / name).is_file():
                         _add(tar, f"{rel}/{name}", _slim(name, folder / name))
+        os.replace(part, out / f"{group}.tar.xz")
     manifest = {"runs": sum(len(r) for r in groups.values()), "archives": len(groups), "code": codes,
                 "left_out_unrecorded_code": unstamped, "note": note}
-    (out / MANIFEST).write_text(json.dumps(manifest, indent=1) + "\n")
+    (out / f"{MANIFEST}.part").write_text(json.dumps(manifest, indent=1) + "\n")
+    os.replace(out / f"{MANIFEST}.part", out / MANIFEST)
     return manifest
 
 
