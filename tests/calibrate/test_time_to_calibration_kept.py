@@ -57,11 +57,16 @@ if len(list(wd.parent.glob("started-*"))) < {n}:
 '''
 
 
-def test_parallel_repeats_run_at_once_and_take_the_cluster_arguments(tmp_path, monkeypatch):
+def use_fake_snakemake(tmp_path, monkeypatch, n: int) -> None:
+    """The benchmark's Snakemake replaced by FAKE_SNAKEMAKE, waiting for n repeats to start."""
     fake = tmp_path / "snakemake"
-    fake.write_text(FAKE_SNAKEMAKE.format(python=sys.executable, n=3))
+    fake.write_text(FAKE_SNAKEMAKE.format(python=sys.executable, n=n))
     fake.chmod(0o755)
     monkeypatch.setattr(ttc, "SNAKEMAKE", fake)
+
+
+def test_parallel_repeats_run_at_once_and_take_the_cluster_arguments(tmp_path, monkeypatch):
+    use_fake_snakemake(tmp_path, monkeypatch, 3)
     out = tmp_path / "out"
     assert ttc.main(["--config", str(BASE), "--methods", "pb_bbd", "sequential", "--repeats", "2", "--no-keep",
                      "--out", str(out), "--parallel", "3",
@@ -78,10 +83,7 @@ def test_parallel_repeats_run_at_once_and_take_the_cluster_arguments(tmp_path, m
 
 
 def test_a_local_repeat_runs_with_the_jobs_option(tmp_path, monkeypatch):
-    fake = tmp_path / "snakemake"
-    fake.write_text(FAKE_SNAKEMAKE.format(python=sys.executable, n=1))
-    fake.chmod(0o755)
-    monkeypatch.setattr(ttc, "SNAKEMAKE", fake)
+    use_fake_snakemake(tmp_path, monkeypatch, 1)
     out = tmp_path / "out"
     assert ttc.main(["--config", str(BASE), "--methods", "pb_bbd", "--repeats", "2", "--no-keep", "--out", str(out)]) == 0
     args = json.loads((out / "pb_bbd-1" / "args.json").read_text())
