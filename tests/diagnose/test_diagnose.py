@@ -80,6 +80,18 @@ def test_a_second_diagnosis_of_the_same_calibration_simulates_nothing(agglomerat
     assert again["runs"]["simulated"] == 0 and not twin_fakes.CALLS
     assert again["mechanism"] == first["mechanism"]
     assert again["fit_after"]["flagged"] == pytest.approx(first["fit_after"]["flagged"])  # same seeds, same numbers
+    only = diagnose(options(tmp, rec, out=tmp_path / "only", cached_only=True), simulate=twin_fakes.no_simulation,
+                    log=lambda m: None)
+    assert (only["verdict"], only["mechanism"]) == (again["verdict"], again["mechanism"])
+
+
+def test_cached_only_refuses_a_missing_run_before_simulating_it(agglomerated, tmp_path):
+    _, rec, _, _, _ = agglomerated
+    twin_fakes.CALLS.clear()
+    with pytest.raises(UserError, match="--cached-only: .* not in the cache"):
+        diagnose(options(tmp_path, rec, cache=tmp_path / "empty", cached_only=True), simulate=twin_fakes.fake_simulate,
+                 log=lambda m: None)
+    assert not twin_fakes.CALLS and not (tmp_path / "diag" / "diagnosis.json").exists()
 
 
 def test_baseline_recordings_give_no_mismatch_and_no_more_runs(tmp_path):

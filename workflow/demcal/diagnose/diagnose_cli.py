@@ -39,6 +39,9 @@ def add_arguments(p):
     p.add_argument("--all-signatures", action="store_true",
                    help="measure every candidate's signature on every test, also where it cannot change the verdict "
                         "(costs more; the check of the bound that leaves them out)")
+    p.add_argument("--cached-only", action="store_true",
+                   help="simulate nothing: stop with an error naming the first run missing from --cache (a "
+                        "diagnosis re-made from kept runs, e.g. after a rule change)")
 
 
 def options(args):
@@ -48,7 +51,7 @@ def options(args):
                    profile=args.profile, levels=path(args.levels), seeds=args.seeds, seed_base=args.seed_base,
                    cache=path(args.cache), jobs=args.jobs, alpha=args.alpha, parameters=args.parameters,
                    mechanisms=args.mechanisms, locate_only=args.locate_only, refit_steps=args.refit_steps,
-                   all_signatures=args.all_signatures)
+                   all_signatures=args.all_signatures, cached_only=args.cached_only)
 
 
 def log(msg: str) -> None:

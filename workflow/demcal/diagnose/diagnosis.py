@@ -60,6 +60,7 @@ class Options:
     locate_only: bool = False
     refit_steps: int = 2
     all_signatures: bool = False  # every candidate's signature on every test (no bound: the check of it)
+    cached_only: bool = False  # refuse to simulate: every run must be in the cache (a re-decision from kept runs)
 
 
 @dataclass
@@ -143,6 +144,11 @@ class Runner:
         from demcal.diagnose.simulate import ensure_batches
         todo = sum(not c for b in batches for *_, c in b[0])
         done = sum(c for b in batches for *_, c in b[0])
+        if todo and self.o.cached_only:
+            first = next(f for b in batches for _, _, f, _, c in b[0] if not c)
+            raise UserError(f"--cached-only: {what} needs {todo} run(s) that are not in the cache {self.s.cache} "
+                            f"(the first: {first}); diagnose without --cached-only to simulate them, or refill the "
+                            "cache from the archives that should hold them (demcal cache unpack)")
         self.s.counts["simulated"] += todo
         self.s.counts["cached"] += done
         self.s.use(f for b in batches for _, _, f, _, _ in b[0])
