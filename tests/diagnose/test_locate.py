@@ -130,10 +130,29 @@ def test_a_near_call_is_named_with_the_replicates_that_would_decide_it():
     assert near and "force decay during the hold" in near and "not a located mismatch" in near
     row = next(r for r in rows if r["segment"] == "force decay during the hold")
     n = replicates_to_resolve(row, 25, 0.05)
-    assert n is not None and 3 < n <= 6, n
+    assert n is not None and 3 < n <= 10, n
+    assert f"{n} recorded replicates" in near and "likely overstated" in near
     assert near in summary(rows)
     # nothing near: no sentence
     assert nearest_call([r for r in rows if r["segment"] != "force decay during the hold"]) is None
+
+
+@pytest.mark.parametrize("power", [0.5, 0.8, 0.9])
+def test_the_replicates_named_find_a_true_difference_with_the_power_named(power):
+    """Welch's t on N draws a side of a true difference of the row's size, with its spreads,
+    flagged among 10 tests (Holm's smallest p: p x 10 < 0.05): at the N named at least POWER of
+    4000 draws are flagged, at N - 1 fewer (so N is the smallest that does)."""
+    from demcal.diagnose.locate import replicates_to_resolve
+    row = dict(test_kind=RESIDUAL, sd_rec=1.0, sd_sim=0.5, difference=1.5, n_sim=3, n_rec=3)
+    n = replicates_to_resolve(row, 10, 0.05, power=power)
+    rng = np.random.default_rng(7)
+
+    def flagged(k):
+        p = stats.ttest_ind(rng.normal(1.5, 1.0, (4000, k)), rng.normal(0.0, 0.5, (4000, k)), axis=1,
+                            equal_var=False).pvalue
+        return float(np.mean(p * 10 < 0.05))
+    assert flagged(n) >= power - 0.02, (n, flagged(n))  # 4000 draws: binomial se <= 0.008
+    assert flagged(n - 1) < power + 0.02, n
 
 
 def test_band_cut_on_all_profiles_treats_both_sides_alike():

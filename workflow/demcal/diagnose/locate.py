@@ -131,10 +131,12 @@ def sentence(row: dict) -> str:
             f"{row['noise']}).")
 
 
-def replicates_to_resolve(row: dict, n_tests: int, alpha: float, most: int = 30) -> int | None:
-    """Replicates per side (recorded and simulated alike) at which this row's difference, with its
-    spreads as measured, would survive the correction as the family's smallest p (Holm: p x n_tests);
-    None when the recorded spread is unknown or it needs more than `most`."""
+def replicates_to_resolve(row: dict, n_tests: int, alpha: float, most: int = 30, power: float = 0.8) -> int | None:
+    """Replicates per side (recorded and simulated alike) at which a true difference of this row's
+    size, with its spreads as measured, is flagged with probability POWER as the family's smallest p
+    (Holm: p x n_tests < alpha; Welch's t, its power from the noncentral t). None when the recorded
+    spread is unknown or it needs more than `most`. The difference of a row picked for its small p
+    is likely overstated (the winner's curse) and spreads from 3 values are loose: read it as a floor."""
     from scipy import stats
     if row.get("test_kind") != RESIDUAL or row.get("sd_rec") is None or not math.isfinite(row.get("difference", math.nan)):
         return None
@@ -144,12 +146,14 @@ def replicates_to_resolve(row: dict, n_tests: int, alpha: float, most: int = 30)
         if a + b <= 0:
             return n
         df = (a + b) ** 2 / (a ** 2 / (n - 1) + b ** 2 / (n - 1))
-        if 2.0 * stats.t.sf(d / math.sqrt(a + b), df) * n_tests < alpha:
+        crit = stats.t.isf(alpha / n_tests / 2.0, df)
+        nc = d / math.sqrt(a + b)
+        if stats.nct.sf(crit, df, nc) + stats.nct.cdf(-crit, df, nc) >= power:
             return n
     return None
 
 
-def nearest_call(rows: list[dict], alpha: float = 0.05) -> str | None:
+def nearest_call(rows: list[dict], alpha: float = 0.05, power: float = 0.8) -> str | None:
     """When nothing is flagged: the row nearest to it, if its own p is below alpha, and the
     replicates that would resolve a difference of its size (a recording plan, not evidence)."""
     cands = [r for r in rows if r.get("test_kind") == RESIDUAL and math.isfinite(r.get("p_value", math.nan))
@@ -158,9 +162,11 @@ def nearest_call(rows: list[dict], alpha: float = 0.05) -> str | None:
         return None
     r = min(cands, key=lambda x: x["p_value"])
     k = int(sum(bool(x.get("in_family", math.isfinite(x.get("p_value", math.nan)))) for x in rows))
-    n = replicates_to_resolve(r, k, alpha)
-    plan = (f"with its means and spreads as they are, {n} recorded replicates and {n} simulated seeds would put it "
-            f"beyond the noise" if n else "more than 30 replicates a side would be needed to resolve it")
+    n = replicates_to_resolve(r, k, alpha, power=power)
+    plan = (f"were the difference as large as measured, {n} recorded replicates and {n} simulated seeds would find "
+            f"it with {power:.0%} power; it was picked as the smallest p of {k} tests, so it is likely overstated "
+            "and more may be needed" if n else
+            f"more than 30 replicates a side would be needed to find it with {power:.0%} power")
     return (f"Nearest to the noise: {r['test']}, {r['segment']} ({r['words']}): recorded "
             f"{_fmt(r['rec_mean'], r['unit'])} vs simulated {_fmt(r['sim_mean'], r['unit'])}, "
             f"{abs(r['statistic']):.1f} standard errors on {r.get('df', math.nan):.1f} degrees of freedom "
