@@ -53,12 +53,13 @@ def remeasure(case: str, variant: str, out: Path, log) -> Path:
     return folder
 
 
-def diagnose(folder: Path, out: Path, jobs: int, seeds: int, log) -> dict:
+def diagnose(folder: Path, out: Path, jobs: int, seeds: int, log, extra: tuple = ()) -> dict:
+    """demcal diagnose on FOLDER/recordings (EXTRA: more options, e.g. the test's --cached-only)."""
     diag = folder / "diagnosis"
     if not (diag / "diagnosis.json").is_file():
         wall, cpu = tw._timed(["diagnose", "--recordings", str(folder / "recordings"), "--out", str(diag),
                                "--config", str(tw.CONFIG), "--profile", tw.PROFILE, "--levels", str(tw.LEVELS),
-                               "--seeds", str(seeds), "--cache", str(out / "cache"), "--jobs", str(jobs)], log)
+                               "--seeds", str(seeds), "--cache", str(out / "cache"), "--jobs", str(jobs), *extra], log)
         (folder / "times.json").write_text(json.dumps({"diagnosis_wall_s": wall, "diagnosis_cpu_s": cpu}))
     return json.loads((diag / "diagnosis.json").read_text())
 
@@ -68,7 +69,8 @@ def answer(d: dict) -> dict:
     cand = next((c for c in d.get("candidates", []) if c.get("name") == named), None) if named else None
     interval = ((cand or {}).get("parameters") or {}).get("strength", {}).get("interval_95")
     return {"verdict": d.get("verdict"), "named": named,
-            "located": sorted(f"{r['test']}: {r['segment']}" for r in d.get("located", [])),
+            # with the statistic: one segment can be located by two (its level and its runs test)
+            "located": sorted(f"{r['test']}: {r['segment']} ({r.get('test_kind', '?')})" for r in d.get("located", [])),
             "interval": interval,
             "flagged": (d.get("fit_before") or {}).get("flagged"),
             "flagged_after": (d.get("fit_after") or {}).get("flagged")}
@@ -106,12 +108,16 @@ def main(argv=None) -> int:
             answers[variant] = answer(diagnose(folder, out, a.jobs, a.seeds, log))
             if kept is not None:
                 dst = kept / "corrupted" / case / variant
+                # a kept diagnosis made again with the same words and numbers (warm, from the cache)
+                # keeps its first time: the warm seconds would overwrite what the diagnosis cost
+                unchanged = (dst / "diagnosis" / "summary.txt").is_file() and \
+                    (dst / "diagnosis" / "summary.txt").read_text() == (folder / "diagnosis" / "summary.txt").read_text()
                 (dst / "diagnosis").mkdir(parents=True, exist_ok=True)
                 shutil.copyfile(folder / "recordings" / "recordings.yaml", dst / "recordings.yaml")
                 for name in tw.DIAGNOSIS_FILES:
                     if (folder / "diagnosis" / name).is_file():
                         shutil.copyfile(folder / "diagnosis" / name, dst / "diagnosis" / name)
-                if (folder / "times.json").is_file():
+                if (folder / "times.json").is_file() and not (unchanged and (dst / "times.json").is_file()):
                     shutil.copyfile(folder / "times.json", dst / "times.json")
                 from demcal.diagnose.run_archive import pack
                 pack(out / "cache", kept / tw.ARCHIVE, note="benchmarks/diagnosis_twins.py + corrupted_recordings.py")

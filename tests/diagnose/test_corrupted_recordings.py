@@ -49,7 +49,12 @@ def test_corrupted_recordings_same_answer(case, tmp_path):
     answers = {}
     for variant in cr.VARIANTS:
         folder = cr.remeasure(case, variant, tmp_path, log=lambda m: None)
-        answers[variant] = cr.answer(cr.diagnose(folder, tmp_path, jobs=2, seeds=3, log=lambda m: None))
+        try:  # --cached-only: a gap in the kept runs fails here at once, not after ~1 h of simulation
+            d = cr.diagnose(folder, tmp_path, jobs=2, seeds=3, log=lambda m: None, extra=("--cached-only",))
+        except SystemExit as e:
+            pytest.fail(f"{case} ({variant}): the kept run cache lacks runs this diagnosis needs ({e}; the missing "
+                        f"run is named above); refill it: benchmarks/corrupted_recordings.py --cases {case}")
+        answers[variant] = cr.answer(d)
         print(case, variant, answers[variant])
     clean, corrupted = answers["clean"], answers["corrupted"]
     truth = json.loads((tmp_path / "corrupted" / case / "clean" / "truth.json").read_text())

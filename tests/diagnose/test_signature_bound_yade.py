@@ -6,6 +6,7 @@ mechanism's dAIC, are left out with the reason. Nothing is simulated when the ke
 machine's scene code and math path; otherwise it is skipped (as the corrupted-recordings test)."""
 from __future__ import annotations
 
+import subprocess
 import sys
 from pathlib import Path
 
@@ -26,9 +27,14 @@ def test_the_bound_keeps_the_answer_and_pays_fewer_runs(tmp_path):
     if counts["other_code"]:
         pytest.skip(f"kept runs made by other scene code or math path ({counts}): benchmarks/diagnosis_twins.py")
     case = "hold_relaxation-0.8"
-    bounded = dc.diagnose(case, tmp_path / "bounded", tmp_path / "cache", [])
-    every = dc.diagnose(case, tmp_path / "all", tmp_path / "cache", ["--all-signatures"])
-    assert bounded["runs"]["simulated"] == 0 == every["runs"]["simulated"], "kept runs incomplete"
+    try:  # --cached-only: a gap in the kept runs fails here at once, not after ~40 min of simulation
+        bounded = dc.diagnose(case, tmp_path / "bounded", tmp_path / "cache", ["--cached-only"])
+        every = dc.diagnose(case, tmp_path / "all", tmp_path / "cache", ["--all-signatures", "--cached-only"])
+    except subprocess.CalledProcessError as e:
+        log = Path(f"{e.cmd[e.cmd.index('--out') + 1]}.log").read_text()
+        pytest.fail(f"the kept run cache lacks runs this diagnosis needs:\n{log[-1500:]}\nrefill it: "
+                    f"benchmarks/diagnosis_cost.py --cases {case}, then pack the cache (docs/measurements/diagnosis-twins)")
+    assert bounded["runs"]["simulated"] == 0 == every["runs"]["simulated"]
     assert dc.answer(bounded) == dc.answer(every) and bounded["mechanism"] == "hold_relaxation"
     left = bounded["not_measured"]
     assert {"capillary_bridges", "consolidation_adhesion"} <= set(left), left
