@@ -160,3 +160,20 @@ def test_runs_used_counts_a_setting_by_its_most_seeds_never_less():
     # 0.0: 10 seeds (its 4-seed return reuses the first 4 of the 8), 0.1: 4 seeds
     assert RefinementRule.runs_used(rounds) == 14
     assert RefinementRule.runs_used(rounds[:3]) == 12  # the return with fewer seeds costs nothing
+
+
+def test_a_round_at_the_box_edge_read_back_rounded_is_not_proposed_again():
+    """Positions come back from the round files rounded to 6 decimals. A round at the box edge so
+    read, still far off the target beyond the edge, must end (target outside) or add seeds, never
+    re-propose the same point with the same seeds (the loop seen in YADE on 2026-12-25)."""
+    rule = RefinementRule(start=np.array([0.2, -0.1, 0.3]), direction=np.array([0.6, 0.3, 0.74]),
+                          model_slope=5.66, target=TARGET, tolerance=5.0, max_runs=50)
+    rng = np.random.default_rng(11)
+    edge = round(rule.s_min, 6)
+    assert edge != rule.s_min  # the case: the file's position is not the exact edge
+    rounds = [Round(0.0, list(41.8 + rng.normal(0, 5, 6))), Round(edge, list(61.4 + rng.normal(0, 5, 6)))]
+    decision = rule.decide(rounds)
+    assert not (decision.action == "simulate" and abs(decision.position - edge) <= 1e-6
+                and decision.n_seeds <= rounds[-1].n), decision
+    # here: at the edge with fewer seeds than the interval needs, so it adds them
+    assert decision.reason.startswith("at the box edge"), decision

@@ -44,6 +44,10 @@ def t95(n: int) -> float:
     return float(stats.t.ppf(0.975, n - 1)) if n >= 2 else math.inf
 
 
+# the resolution of a position in the round files (refine_round rounds it to 6 decimals)
+POSITION_RESOLUTION = 1e-6
+
+
 @dataclass
 class Round:
     position: float                  # s along the refinement line
@@ -212,8 +216,12 @@ class RefinementRule:
         s_new = last.position - offset / slope
         s_new = self._within_bracket(rounds, s_new)
         s_new = min(max(s_new, self.s_min), self.s_max)
-        at_edge = min(abs(last.position - self.s_min), abs(last.position - self.s_max)) < 1e-9
-        if abs(s_new - last.position) < 1e-9:
+        # positions come back from the round files rounded to 6 decimals (refine_round: the point
+        # id): compared at 1e-9, a round at the box edge read back was 'not at the edge' and a move
+        # to the edge re-proposed the same point and seeds until the round cap (seen in YADE,
+        # 2026-12-25, sequential_expensive-0: 37 identical rounds)
+        at_edge = min(abs(last.position - self.s_min), abs(last.position - self.s_max)) <= POSITION_RESOLUTION
+        if abs(s_new - last.position) <= POSITION_RESOLUTION:
             if at_edge and last.n < need:  # the box edge, measured with too few seeds to tell
                 if need - last.n > budget_left:
                     return self._out_of_budget(last, used, need - last.n, budget_left, sd, need)
