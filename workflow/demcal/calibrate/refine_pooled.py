@@ -41,8 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from demcal.calibrate.refine import (CALIBRATED, NOT_CALIBRATED, REASON_BUDGET, REASON_NOISE, REASON_OUTSIDE,
-                                     SIMULATE, Decision, RefinementRule, Round, t95)
+from demcal.calibrate.refine import (CALIBRATED, NOT_CALIBRATED, POSITION_RESOLUTION, REASON_BUDGET, REASON_NOISE,
+                                     REASON_OUTSIDE, SIMULATE, Decision, RefinementRule, Round, t95)
 
 
 OWN_MIN = 8  # the interval passes only once its noise rests on OWN_MIN - 1 degrees of freedom: on
@@ -193,7 +193,8 @@ class PooledLineRule(RefinementRule):
         span = max(max(measured) - min(measured), 0.25)
         s_new = min(max(wanted, min(measured) - span, self.s_min), max(measured) + span, self.s_max)
         at_edge = min(abs(s_new - self.s_min), abs(s_new - self.s_max)) < 1e-9 and abs(wanted - s_new) > 1e-9
-        if at_edge and any(abs(r.position - s_new) < 1e-9 for r in rounds):
+        # a round's position is read back rounded to the files' resolution, s_new is exact
+        if at_edge and any(abs(r.position - s_new) <= POSITION_RESOLUTION for r in rounds):
             m_edge, hw_edge = line.predict(s_new)
             if abs(m_edge - self.target) > hw_edge:
                 return Decision(NOT_CALIBRATED, s_new, last.n,
