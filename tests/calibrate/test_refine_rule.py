@@ -164,16 +164,59 @@ def test_runs_used_counts_a_setting_by_its_most_seeds_never_less():
 
 def test_a_round_at_the_box_edge_read_back_rounded_is_not_proposed_again():
     """Positions come back from the round files rounded to 6 decimals. A round at the box edge so
-    read, still far off the target beyond the edge, must end (target outside) or add seeds, never
+    read, still short of the target beyond the edge, must end (target outside) or add seeds, never
     re-propose the same point with the same seeds (the loop seen in YADE on 2026-12-25)."""
     rule = RefinementRule(start=np.array([0.2, -0.1, 0.3]), direction=np.array([0.6, 0.3, 0.74]),
                           model_slope=5.66, target=TARGET, tolerance=5.0, max_runs=50)
     rng = np.random.default_rng(11)
-    edge = round(rule.s_min, 6)
-    assert edge != rule.s_min  # the case: the file's position is not the exact edge
-    rounds = [Round(0.0, list(41.8 + rng.normal(0, 5, 6))), Round(edge, list(61.4 + rng.normal(0, 5, 6)))]
+    edge = round(rule.s_max, 6)
+    assert edge != rule.s_max  # the case: the file's position is not the exact edge
+    # the angle rises towards the edge, as the model says, but not enough
+    rounds = [Round(0.0, list(25.0 + rng.normal(0, 5, 6))), Round(edge, list(28.0 + rng.normal(0, 5, 6)))]
     decision = rule.decide(rounds)
     assert not (decision.action == "simulate" and abs(decision.position - edge) <= 1e-6
                 and decision.n_seeds <= rounds[-1].n), decision
     # here: at the edge with fewer seeds than the interval needs, so it adds them
     assert decision.reason.startswith("at the box edge"), decision
+
+
+def _wrong_signed(rng, **kw):
+    """The biased hand-over of biased_model_rule with its direction reversed and its slope kept: the
+    model says the angle rises along d where it truly falls (the GP's hand-over in YADE on
+    2026-12-25: +5.7 deg per unit where the rounds measured -12.9 +- 3.8)."""
+    r = biased_model_rule(rng, **kw)
+    return RefinementRule(start=r.start, direction=-r.direction, model_slope=r.model_slope, target=r.target,
+                          tolerance=r.tolerance, max_runs=r.max_runs)
+
+
+def test_a_wrong_signed_model_direction_is_overturned_by_the_rounds():
+    """Following a wrong-signed slope walks away from the target to the box edge, where the rule said
+    'target outside the box' in 100 of 100 draws (3000-3099) before the rounds could overturn it;
+    with the contrary measured slope steering, 97 of 100 calibrated within tolerance (median 102 runs)."""
+    hits, runs = 0, []
+    for draw in range(40):
+        rng = np.random.default_rng(3000 + draw)
+        rule, sim = _wrong_signed(rng), None
+        sim = Simulator(rng)
+        decision, rounds = run_refinement(rule, sim)
+        assert sim.calls == rule.runs_used(rounds) <= rule.max_runs
+        true_angle = truth(rule.setting(decision.position))
+        hits += decision.action == CALIBRATED and abs(true_angle - TARGET) <= rule.tolerance
+        runs.append(sim.calls)
+    assert hits >= 36, f"{hits} of 40 draws calibrated within tolerance"
+    assert np.median(runs) <= 130, np.median(runs)
+
+
+def test_the_contrary_slope_is_the_rounds_line_with_the_seed_as_a_block():
+    rule = RefinementRule(start=np.zeros(3), direction=np.array([1.0, 0.0, 0.0]), model_slope=5.0,
+                          target=TARGET, tolerance=5.0, max_runs=50)
+    packing = np.array([3.0, -2.0, 5.0, -4.0, 1.0, -3.0])  # shared by every setting (common seeds)
+    jitter = np.array([0.3, -0.2, 0.1, -0.3, 0.2, -0.1])
+    rounds = [Round(s, list(40.0 - 8.0 * s + packing + jitter * (1 + s))) for s in (0.0, -0.4, -0.8)]
+    slope = rule.contrary_slope(rounds)
+    assert slope is not None and abs(slope + 8.0) < 0.5  # the packing cancels: -8 per unit, measured
+    assert RefinementRule(start=np.zeros(3), direction=np.array([1.0, 0.0, 0.0]), model_slope=-5.0,
+                          target=TARGET, tolerance=5.0, max_runs=50).contrary_slope(rounds) is None  # agrees
+    assert rule.contrary_slope(rounds[:1]) is None  # one setting measures no slope
+    flat = [Round(s, list(40.0 + packing + 4.0 * np.random.default_rng(1).normal(size=6))) for s in (0.0, -0.1)]
+    assert rule.contrary_slope(flat) is None  # not significant

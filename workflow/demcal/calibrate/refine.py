@@ -13,8 +13,10 @@ the angles; the same rounds always give the same decision.
   fitted model says the angle rises fastest at its optimum x0 (unit length, coded units), never
   leaving the design box. The step is (target - mean) / slope, the slope first the model's, then the
   secant actually measured between the last two settings (paired over their common seeds) when it
-  is significant and has the model's sign; a measured bracket (one setting below, one above the
-  target) is never left.
+  is significant and has the model's sign. When the rounds together contradict the model's sign
+  (a line through all their runs, seed as a block, with a significant slope of the other sign),
+  that measured slope steers: the model's direction is wrong-signed there, and following it walks
+  away from the target. A measured bracket (one setting below, one above the target) is never left.
 * When the last mean is already close (within `close_share` of the tolerance) the setting stays and seeds
   are added, as many as the pooled seed-to-seed spread says the interval needs to fit inside the
   band; a round only `creep_seeds` short moves instead when those seeds could not bring it inside. While searching, a move is measured with `first_seeds` seeds only, read through the paired
@@ -180,6 +182,34 @@ class RefinementRule:
         significant = abs(diff.mean()) > t95(m) * se
         return slope if significant and slope * self.model_slope > 0 else None
 
+    def contrary_slope(self, rounds: list[Round]) -> float | None:
+        """The slope along the line measured by every setting's runs together (angle = seed effect +
+        b s, least squares: the settings share their first seeds, so the seed is a block), when it is
+        significant (95 %) and has the sign opposite to the model's; None otherwise. Then the model's
+        direction is wrong-signed here: in YADE (2026-12-25, the lift-30 single-fidelity search's
+        hand-over) the model's +5.7 deg per unit sent the rounds down the line while the angle rose
+        41.8 -> 45.7 -> 61.4 deg to the box edge; these runs gave -12.9 +- 3.8."""
+        widest: dict[float, Round] = {}
+        for r in rounds:  # a setting's round with the most seeds holds the runs of every round there
+            key = round(r.position / POSITION_RESOLUTION)
+            if key not in widest or r.n > widest[key].n:
+                widest[key] = r
+        if len(widest) < 2:
+            return None
+        runs = [(r.position, i, a) for r in widest.values() for i, a in enumerate(r.angles)]
+        seeds = sorted({i for _, i, _ in runs})
+        X = np.array([[s] + [float(i == k) for k in seeds] for s, i, _ in runs])
+        y = np.array([a for _, _, a in runs])
+        beta, _, rank, _ = np.linalg.lstsq(X, y, rcond=None)
+        dof = len(y) - rank
+        if dof < 2:
+            return None
+        resid = y - X @ beta
+        var = float(resid @ resid) / dof * np.linalg.pinv(X.T @ X)[0, 0]
+        slope = float(beta[0])
+        significant = var > 0 and abs(slope) > float(stats.t.ppf(0.975, dof)) * math.sqrt(var)
+        return slope if significant and slope * self.model_slope < 0 else None
+
     # ----------------------------------------------------------------- the rule
 
     def decide(self, rounds: list[Round]) -> Decision:
@@ -212,7 +242,7 @@ class RefinementRule:
             return Decision(SIMULATE, last.position, need,
                             f"mean {last.mean:.2f} deg is close; the interval +-{last.half_width:.2f} is too wide: "
                             f"{need} seeds")
-        slope = self.measured_slope(rounds) or self.model_slope
+        slope = self.measured_slope(rounds) or self.contrary_slope(rounds) or self.model_slope
         s_new = last.position - offset / slope
         s_new = self._within_bracket(rounds, s_new)
         s_new = min(max(s_new, self.s_min), self.s_max)
@@ -246,9 +276,10 @@ class RefinementRule:
         n_next = self.first_seeds if most < need - self.creep_seeds else max(need, most)  # the best round's seeds
         if n_next > budget_left:
             return self._out_of_budget(last, used, n_next, budget_left, sd, need)
+        overturned = " (measured; the model's sign is contradicted)" if slope * self.model_slope < 0 else ""
         return Decision(SIMULATE, s_new, n_next,
                         f"mean {last.mean:.2f} deg (steering {offset + self.target:.2f}) is {offset:+.2f} off; "
-                        f"slope {slope:.2f} deg per unit: move to s = {s_new:+.3f}")
+                        f"slope {slope:.2f} deg per unit{overturned}: move to s = {s_new:+.3f}")
 
     def _add_seeds_here(self, offset: float, n: int, need: int, sd: float) -> bool:
         """Stay and add seeds when the estimate is close and the round is short of the seeds its

@@ -20,7 +20,8 @@ either. Pooling spends every run on the answer.
   The seed noise is the replicates' pure error (within settings), which no line assumption
   touches; with three settings or more the line's lack of fit is tested against it (F test) and
   the setting farthest from the last round is dropped when it is significant (curvature far from
-  target).
+  target). A fitted slope of the sign opposite to the model's steers only when it is significant
+  (95 %): the model's direction is then wrong-signed there.
 * **Pass**: the line's 95 % interval of the mean angle at the last round's setting lies inside
   target +- tolerance (that setting has runs of its own: the answer is always a simulated setting),
   once the noise rests on at least `OWN_MIN - 1` degrees of freedom.
@@ -187,7 +188,11 @@ class PooledLineRule(RefinementRule):
                                 f"{self.seeds_needed(sd_low, share=1.0)}+ runs, more than the {self.max_runs} allowed",
                                 seed_offset=used)
         a, b = map(float, line.beta)
-        slope = b if b * self.model_slope > 0 else self.model_slope  # a contrary slope cannot steer
+        # a slope of the model's sign steers; a contrary one only when the runs make it significant
+        # (95 %) against the prior: then the model's direction is wrong-signed here (as in the one-
+        # setting rule's contrary_slope), else a contrary estimate is the prior losing to noise
+        contrary = b * self.model_slope < 0 and abs(b) > _tq(line.dof) * line.slope_sd
+        slope = b if b * self.model_slope > 0 or contrary else self.model_slope
         wanted = (self.target - a) / slope
         measured = [r.position for r in rounds]
         span = max(max(measured) - min(measured), 0.25)
