@@ -47,7 +47,25 @@ def accurate_model_rule(rng, tolerance=2.0, max_runs=250):
                           max_runs=max_runs)
 
 
-HANDOVERS = {"biased": biased_model_rule, "accurate": accurate_model_rule}
+def reversed_model_rule(rng, tolerance=2.0, max_runs=250):
+    """The biased hand-over with its direction reversed and its slope kept: the model says the angle
+    rises along the line where it falls (the lift-30 search's hand-over in YADE, 2026-12-25)."""
+    from demcal.calibrate.refine import RefinementRule
+    b = biased_model_rule(rng, tolerance=tolerance, max_runs=max_runs)
+    return RefinementRule(start=b.start, direction=-b.direction, model_slope=b.model_slope, target=b.target,
+                          tolerance=tolerance, max_runs=max_runs)
+
+
+HANDOVERS = {"biased": biased_model_rule, "accurate": accurate_model_rule, "reversed": reversed_model_rule}
+
+
+def without_contrary_slope():
+    """The rules as they were before 2026-12-25: a slope measured against the model's sign never steers."""
+    from demcal.calibrate.refine import RefinementRule
+    from demcal.calibrate.refine_pooled import PooledLineRule
+    RefinementRule.contrary_slope = lambda self, rounds: None
+    PooledLineRule.steering_slope = lambda self, line: (float(line.beta[1]) if line.beta[1] * self.model_slope > 0
+                                                        else self.model_slope)
 
 
 def study(rule_name: str, noise: str, sd: float, draws: int, seed_base: int, budget: int, tol: float = 2.0,
@@ -79,15 +97,20 @@ def main(argv=None) -> int:
     ap.add_argument("--budget", type=int, default=250)
     ap.add_argument("--handover", choices=sorted(HANDOVERS), default="biased",
                     help="biased: the model's optimum ~10 deg short (the test's); accurate: within 1.5 deg, as "
-                         "the default study's in YADE")
+                         "the default study's in YADE; reversed: biased with the direction's sign wrong")
     ap.add_argument("--rules", nargs="+", choices=sorted(RULES), default=list(RULES))
     ap.add_argument("--noise", nargs="+", choices=("shared", "independent"), default=["shared", "independent"])
     ap.add_argument("--sd", nargs="+", type=float, default=[4.5, 6.5, 9.2])
     ap.add_argument("--pass-quantile", type=float, default=0.975,
                     help="pooled_line only: the pass interval's quantile (0.975: the 95 %% two-sided interval)")
+    ap.add_argument("--without-contrary-slope", action="store_true",
+                    help="the rules before 2026-12-25: a slope measured against the model's sign never steers")
     a = ap.parse_args(argv)
+    if a.without_contrary_slope:
+        without_contrary_slope()
     print(f"draws {a.seed_base}-{a.seed_base + a.draws - 1}, budget {a.budget} runs, target {TARGET} +- 2 deg, "
-          f"{a.handover} hand-over, pooled_line pass quantile {a.pass_quantile}\n")
+          f"{a.handover} hand-over, pooled_line pass quantile {a.pass_quantile}"
+          f"{', without the contrary slope' if a.without_contrary_slope else ''}\n")
     print("| noise | sd (deg) | rule | calibrated, true angle inside | calibrated, outside | runs median | runs 5-95 % |")
     print("|---|---|---|---|---|---|---|")
     for noise in a.noise:

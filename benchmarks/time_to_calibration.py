@@ -157,7 +157,9 @@ def row(method: str, r: int, wd: Path) -> dict | None:
     return {"method": method, "repeat": r, "status": c["status"], "dem_runs": c.get("dem_runs"),
             "refine_runs": c.get("refine_runs"),
             # of dem_runs, those at the cheap fidelity (multifidelity only)
-            "cheap_runs": sum(1 for _ in (wd / "results" / "sequential" / "cheap").rglob("result.json")), **dict(zip(("cpu_s", "wall_s", "runs_without_cpu"),
+            # (a run folder's yade/result.json is YADE's raw output beside the run's own: not a run)
+            "cheap_runs": sum(1 for f in (wd / "results" / "sequential" / "cheap").rglob("result.json")
+                              if f.parent.name != "yade"), **dict(zip(("cpu_s", "wall_s", "runs_without_cpu"),
                                                             map(lambda v: round(v), run_seconds(wd)))),
             "mean_deg": last.get("mean_deg"), "ci95_deg": last.get("ci95_deg"),
             "error_percent": last.get("relative_error_percent"),
@@ -210,9 +212,46 @@ def table(rows: list[dict], out: Path) -> str:
         lines.append(f"- {m}: {len(ok)} of {len(g)} calibrated; DEM runs median {g['dem_runs'].median():.0f} "
                      f"(range {g['dem_runs'].min()}-{g['dem_runs'].max()}), CPU s median {g['cpu_s'].median():.0f} "
                      f"(range {g['cpu_s'].min()}-{g['cpu_s'].max()})")
+    lines += ["", "Against the issue's targets (medians over every repeat run, calibrated or not):", ""]
+    lines += [f"- {t}" for t in target_lines(df)]
     text = "\n".join(lines) + "\n"
     (out / "table.md").write_text(text)
     return text
+
+
+# the issue's targets (issue 17, "Must show"): sequential in at most 25 DEM runs (median) and at most
+# half the CPU s of the paper's path; two fidelities in at most 40 % of the CPU s of the single-
+# fidelity search at the expensive fidelity
+RUNS_TARGET = 25
+CPU_SHARE_VS_PAPER = 0.5
+CPU_SHARE_MULTIFIDELITY = 0.4
+
+
+def target_lines(df) -> list[str]:
+    """Each target the rows can judge: met or missed, and by how much."""
+    med = {m: g[["dem_runs", "cpu_s"]].median() for m, g in df.groupby("method")}
+    n = df.groupby("method").size().to_dict()
+
+    def of(m):
+        return f"{m}, {n[m]} repeat(s)"
+
+    out = []
+    if "sequential" in med:
+        runs = med["sequential"]["dem_runs"]
+        out.append(f"sequential in <= {RUNS_TARGET} DEM runs: median {runs:.0f} ({of('sequential')}): "
+                   + ("met" if runs <= RUNS_TARGET else f"missed by {runs - RUNS_TARGET:.0f} runs ({runs / RUNS_TARGET:.2f} x)"))
+        if "pb_bbd" in med:
+            share = med["sequential"]["cpu_s"] / med["pb_bbd"]["cpu_s"]
+            out.append(f"sequential in <= {CPU_SHARE_VS_PAPER:.0%} of pb_bbd's CPU s: {share:.2f} of it "
+                       f"({med['sequential']['cpu_s']:.0f} / {med['pb_bbd']['cpu_s']:.0f} s; {of('sequential')}, {of('pb_bbd')}): "
+                       + ("met" if share <= CPU_SHARE_VS_PAPER else f"missed by {share / CPU_SHARE_VS_PAPER:.2f} x"))
+    if "multifidelity" in med and "sequential_expensive" in med:
+        share = med["multifidelity"]["cpu_s"] / med["sequential_expensive"]["cpu_s"]
+        out.append(f"multifidelity in <= {CPU_SHARE_MULTIFIDELITY:.0%} of sequential_expensive's CPU s: {share:.2f} of it "
+                   f"({med['multifidelity']['cpu_s']:.0f} / {med['sequential_expensive']['cpu_s']:.0f} s; "
+                   f"{of('multifidelity')}, {of('sequential_expensive')}): "
+                   + ("met" if share <= CPU_SHARE_MULTIFIDELITY else f"missed by {share / CPU_SHARE_MULTIFIDELITY:.2f} x"))
+    return out or ["(no pair of methods here that a target compares)"]
 
 
 def main(argv=None) -> int:

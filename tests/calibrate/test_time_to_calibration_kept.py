@@ -88,3 +88,28 @@ def test_a_local_repeat_runs_with_the_jobs_option(tmp_path, monkeypatch):
     assert ttc.main(["--config", str(BASE), "--methods", "pb_bbd", "--repeats", "2", "--no-keep", "--out", str(out)]) == 0
     args = json.loads((out / "pb_bbd-1" / "args.json").read_text())
     assert "-j2" in args
+
+
+def test_the_table_says_which_targets_are_met_and_by_how_much(tmp_path):
+    rows = [{"method": m, "repeat": r, "status": "calibrated", "dem_runs": runs, "cpu_s": cpu}
+            for m, r, runs, cpu in [("sequential", 0, 40, 2000), ("sequential", 1, 60, 3000), ("pb_bbd", 0, 45, 2000),
+                                    ("multifidelity", 0, 30, 1000), ("sequential_expensive", 0, 30, 4000)]]
+    text = ttc.table(rows, tmp_path)
+    assert "sequential in <= 25 DEM runs: median 50 (sequential, 2 repeat(s)): missed by 25 runs (2.00 x)" in text
+    assert "sequential in <= 50% of pb_bbd's CPU s: 1.25 of it" in text and "missed by 2.50 x" in text
+    assert "multifidelity in <= 40% of sequential_expensive's CPU s: 0.25 of it" in text and text.rstrip().endswith("met")
+    only = ttc.table([r for r in rows if r["method"] == "pb_bbd"], tmp_path)
+    assert "no pair of methods" in only
+
+
+def test_cheap_runs_count_runs_not_the_yade_output_beside_them(tmp_path):
+    wd = tmp_path / "multifidelity-0"
+    (wd / "results" / "calibrated").mkdir(parents=True)
+    (wd / "results" / "calibrated" / "calibration.json").write_text(json.dumps({"status": "calibrated", "dem_runs": 3}))
+    for seed in (7001, 7002):
+        run = wd / "results" / "sequential" / "cheap" / "0" / str(seed)
+        (run / "yade").mkdir(parents=True)
+        (run / "result.json").write_text(json.dumps({"simulation": {"cpu_time_s": 10.0}, "wall_time_s": 11.0}))
+        (run / "yade" / "result.json").write_text(json.dumps({"angle_deg": 30.0}))  # YADE's raw output
+    got = ttc.row("multifidelity", 0, wd)
+    assert got["cheap_runs"] == 2 and got["cpu_s"] == 20

@@ -158,6 +158,15 @@ class PooledLineRule(RefinementRule):
             tau = self.slope_prior_share * abs(self.model_slope)
             return Line(x, y, sse_pure / df_pure, df_pure, self.model_slope, tau ** 2, keep)
 
+    def steering_slope(self, line: Line) -> float:
+        """The fitted slope when it has the model's sign; a contrary one only when the runs make it
+        significant (95 %) against the prior: then the model's direction is wrong-signed here (as in
+        the one-setting rule's contrary_slope); otherwise the model's slope."""
+        b = float(line.beta[1])
+        if b * self.model_slope > 0 or abs(b) > _tq(line.dof) * line.slope_sd:
+            return b
+        return self.model_slope
+
     # ----------------------------------------------------------------- the rule
 
     def decide(self, rounds: list[Round]) -> Decision:
@@ -188,11 +197,7 @@ class PooledLineRule(RefinementRule):
                                 f"{self.seeds_needed(sd_low, share=1.0)}+ runs, more than the {self.max_runs} allowed",
                                 seed_offset=used)
         a, b = map(float, line.beta)
-        # a slope of the model's sign steers; a contrary one only when the runs make it significant
-        # (95 %) against the prior: then the model's direction is wrong-signed here (as in the one-
-        # setting rule's contrary_slope), else a contrary estimate is the prior losing to noise
-        contrary = b * self.model_slope < 0 and abs(b) > _tq(line.dof) * line.slope_sd
-        slope = b if b * self.model_slope > 0 or contrary else self.model_slope
+        slope = self.steering_slope(line)
         wanted = (self.target - a) / slope
         measured = [r.position for r in rounds]
         span = max(max(measured) - min(measured), 0.25)
