@@ -212,7 +212,8 @@ def table(rows: list[dict], out: Path) -> str:
         lines.append(f"- {m}: {len(ok)} of {len(g)} calibrated; DEM runs median {g['dem_runs'].median():.0f} "
                      f"(range {g['dem_runs'].min()}-{g['dem_runs'].max()}), CPU s median {g['cpu_s'].median():.0f} "
                      f"(range {g['cpu_s'].min()}-{g['cpu_s'].max()})")
-    lines += ["", "Against the issue's targets (medians over every repeat run, calibrated or not):", ""]
+    lines += ["", "Against the issue's targets (medians over every repeat run, calibrated or not: a repeat that "
+              "ended not calibrated counts what it spent, less than reaching the verdict would have cost):", ""]
     lines += [f"- {t}" for t in target_lines(df)]
     text = "\n".join(lines) + "\n"
     (out / "table.md").write_text(text)
@@ -231,9 +232,11 @@ def target_lines(df) -> list[str]:
     """Each target the rows can judge: met or missed, and by how much."""
     med = {m: g[["dem_runs", "cpu_s"]].median() for m, g in df.groupby("method")}
     n = df.groupby("method").size().to_dict()
+    ok = df[df["status"] == "calibrated"].groupby("method").size().to_dict()
 
-    def of(m):
-        return f"{m}, {n[m]} repeat(s)"
+    def of(m):  # a repeat that ended not calibrated spent its runs without reaching the verdict asked for
+        short = n[m] - ok.get(m, 0)
+        return f"{m}, {n[m]} repeat(s)" + (f", {short} not calibrated" if short else "")
 
     out = []
     if "sequential" in med:
