@@ -230,7 +230,11 @@ CPU_SHARE_MULTIFIDELITY = 0.4
 
 def target_lines(df) -> list[str]:
     """Each target the rows can judge: met or missed, and by how much."""
-    med = {m: g[["dem_runs", "cpu_s"]].median() for m, g in df.groupby("method")}
+    import pandas as pd
+    cols = [c for c in ("dem_runs", "cpu_s") if c in df]
+    # medians of the rows that have the number (a repeat without a CPU record is left out of that median)
+    med = {m: g[cols].apply(lambda c: pd.to_numeric(c, errors="coerce")).median().reindex(["dem_runs", "cpu_s"])
+           for m, g in df.groupby("method")}
     n = df.groupby("method").size().to_dict()
     ok = df[df["status"] == "calibrated"].groupby("method").size().to_dict()
 
@@ -239,16 +243,19 @@ def target_lines(df) -> list[str]:
         return f"{m}, {n[m]} repeat(s)" + (f", {short} not calibrated" if short else "")
 
     out = []
-    if "sequential" in med:
+    def known(*ms):  # every number there, and CPU s to divide by (a repeat without runs has 0)
+        return all(m in med and med[m].notna().all() and med[m]["cpu_s"] > 0 for m in ms)
+
+    if known("sequential"):
         runs = med["sequential"]["dem_runs"]
         out.append(f"sequential in <= {RUNS_TARGET} DEM runs: median {runs:.0f} ({of('sequential')}): "
                    + ("met" if runs <= RUNS_TARGET else f"missed by {runs - RUNS_TARGET:.0f} runs ({runs / RUNS_TARGET:.2f} x)"))
-        if "pb_bbd" in med:
+        if known("pb_bbd"):
             share = med["sequential"]["cpu_s"] / med["pb_bbd"]["cpu_s"]
             out.append(f"sequential in <= {CPU_SHARE_VS_PAPER:.0%} of pb_bbd's CPU s: {share:.2f} of it "
                        f"({med['sequential']['cpu_s']:.0f} / {med['pb_bbd']['cpu_s']:.0f} s; {of('sequential')}, {of('pb_bbd')}): "
                        + ("met" if share <= CPU_SHARE_VS_PAPER else f"missed by {share / CPU_SHARE_VS_PAPER:.2f} x"))
-    if "multifidelity" in med and "sequential_expensive" in med:
+    if known("multifidelity", "sequential_expensive"):
         share = med["multifidelity"]["cpu_s"] / med["sequential_expensive"]["cpu_s"]
         out.append(f"multifidelity in <= {CPU_SHARE_MULTIFIDELITY:.0%} of sequential_expensive's CPU s: {share:.2f} of it "
                    f"({med['multifidelity']['cpu_s']:.0f} / {med['sequential_expensive']['cpu_s']:.0f} s; "
