@@ -120,7 +120,7 @@ def table_cases(mats: int) -> tuple[list[str], set[str]]:
         return [*BASE_CASES, *LEGACY_VARIANTS], set(BASE_CASES)
     rows = [design_case(c, mats) for c in BASE_CASES]
     return rows, set(rows)
-COLUMNS = ["case", "true", "strength", "named", "verdict", "correct", "located", "misfit_flagged_before",
+COLUMNS = ["case", "true", "strength", "concealed", "named", "verdict", "correct", "located", "misfit_flagged_before",
            "misfit_flagged_after", "reduction", "twin_wall_s", "twin_cpu_s", "diagnosis_wall_s", "diagnosis_cpu_s",
            "runs_simulated", "runs_cached"]
 
@@ -290,6 +290,15 @@ def _failed(folder: Path, stage: str, error: str, log) -> None:
     log(f"{folder.name}: the {stage} failed ({error}); its log is above; going on with the next case")
 
 
+def concealed(truth: dict) -> str:
+    """'yes' when the twin's re-tuning brought every headline number back within its seed noise;
+    otherwise which did not, and by how much (the effect is then visible in the headline itself: not
+    a concealed case, whatever the diagnosis says)."""
+    missed = [f"{k} {v['gap']:+.3g} +- {v['se']:.2g}" for k, v in (truth.get("concealment") or {}).items()
+              if isinstance(v, dict) and "converged" in v and not v["converged"]]
+    return "no: " + ", ".join(missed) if missed else "yes"
+
+
 def row(case: str, out: Path, draw: Draw = SHARED) -> dict | None:
     folder = out / "cases" / case
     path = folder / draw.folder / "diagnosis.json"
@@ -314,7 +323,7 @@ def row(case: str, out: Path, draw: Draw = SHARED) -> dict | None:
     before = d["fit_before"]["flagged"]
     after = (d.get("fit_after") or {}).get("flagged")
     return {"case": case, "true": true + (" (outside the library)" if truth.get("outside_library") else ""),
-            "strength": truth["strength"], "named": d["mechanism"], "correct": correct,
+            "strength": truth["strength"], "concealed": concealed(truth), "named": d["mechanism"], "correct": correct,
             # a verdict the current locate or decide rule has not remade yet says so (both changed 2026-12-24)
             "verdict": d["verdict"] + _stale_label(path),
             "located": "; ".join(f"{r['test']}: {r['segment']}" for r in d["located"]) or "-",
@@ -344,6 +353,9 @@ def totals(rows: list[dict], counted: set[str] | None = None) -> list[str]:
         "CPU seconds per diagnosis (YADE children, this process' own time not counted): "
         + (f"median {sorted(cpu)[len(cpu) // 2]:.0f}, range {min(cpu):.0f}-{max(cpu):.0f} over {len(cpu)}" if cpu else "-"),
         "failed (counted as wrong): " + (", ".join(failed) or "none"),
+        "twins whose re-tuning did not conceal a headline number (counted as they are): "
+        + (", ".join(f"{r['case']} ({r['concealed'][4:]})" for r in rows if (r.get("concealed") or "yes").startswith("no"))
+           or "none"),
         "recording-design variants (not counted above): "
         + (", ".join(f"{r['case']} -> {r['verdict']}" + (f" ({r['named']})" if r["named"] else "") for r in variants)
            or "none"),

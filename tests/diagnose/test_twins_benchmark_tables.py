@@ -120,3 +120,15 @@ def test_kept_diagnoses_come_back_with_their_times_and_never_over_newer_ones(tmp
     assert read("b", "diagnosis-own/diagnosis.json")["verdict"] == "new"
     assert read("b", "times.json")["own_diagnosis_wall_s"] == 30.0
     assert not (out / "cases" / "c").exists()
+
+
+def test_a_twin_whose_re_tuning_missed_a_headline_is_marked_not_concealed():
+    ok = {"concealment": {"angle": {"converged": True, "gap": -1.0, "se": 2.0},
+                          "peak": {"converged": True, "gap": 10.0, "se": 900.0}}}
+    missed = {"concealment": {"angle": {"converged": False, "gap": -10.12, "se": 1.34},
+                              "peak": {"converged": True, "gap": 10.0, "se": 900.0}}}
+    assert tw.concealed(ok) == "yes" and tw.concealed({}) == "yes"
+    assert tw.concealed(missed) == "no: angle -10.1 +- 1.3"
+    rows = [{**_row("particle_shape-0.5", "particle_shape", None, False), "concealed": tw.concealed(missed)},
+            _row("null-1", "none", None, True)]
+    assert any(t.endswith("particle_shape-0.5 (angle -10.1 +- 1.3)") for t in tw.totals(rows))
