@@ -268,16 +268,3 @@ def test_a_pile_the_camera_cannot_measure_is_repeated_with_the_next_seed(tmp_pat
     assert f"seed_{bad}" not in " ".join(truth["runs"]["piles"])
     assert "repeated" in yaml.safe_load((Path(o.out) / "recordings.yaml").read_text())["notes"]
 
-
-def test_conceal_keeps_a_bracket_on_a_steep_response():
-    """A pile that stands as a column above a threshold: the gap jumps from about -8 to +50 deg at
-    X9 = 0.43 and is smooth on either side (as in the particle_shape-0.5 twin's re-tuning,
-    2026-12-25). Unbracketed, the secant jumps across the step and back; bracketed it halves the
-    bracket while the ends' gaps differ by more than 3x and stops within the noise on the low side."""
-    def measure(x):
-        return (50.0 + 5 * (x - 0.43)) if x > 0.43 else 20.0 * (x - 0.43), 0.5
-    res = secant_conceal("X9", measure, 0.544, prior_slope=30.0, bounds=(0.1, 0.7), floor=0.5, max_steps=6)
-    assert res.converged, res.to_dict()
-    assert 0.405 <= res.x <= 0.43
-    xs = [s.x for s in res.steps]
-    assert all(0.1 - 1e-12 <= x <= 0.7 + 1e-12 for x in xs)

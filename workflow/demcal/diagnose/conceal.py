@@ -6,11 +6,6 @@ standard error of that gap (paired seeds: the same packing with and without the 
 packing's own scatter mostly cancels). A secant loop on the gap, starting from the calibrated
 value x0 with a stated prior slope (used only where the secant has none, or the wrong sign: a
 noisy step must not send the parameter the wrong way), clipped to the parameter's bounds.
-Once two values have gaps of opposite sign the next value stays between the closest such pair
-(false position between them; the midpoint when the last two values fell on the same side, as
-false position stalls on a steep response): a pile whose angle jumps when it starts to stand as
-a column (particle_shape-0.5, 2026-12-25: +51 deg at X9 0.544 and 0.7, -10 to -15 deg at 0.1-0.31)
-made the unbracketed secant jump across the step and back until max_steps.
 Stops when |gap| <= max(se, floor) (indistinguishable from the baseline with these seeds), at a
 bound it cannot pass, or after max_steps re-tuned values; then the best value seen is kept.
 """
@@ -74,14 +69,12 @@ def secant_conceal(parameter: str, measure: Callable[[float], tuple[float, float
             return out
         if len(out.steps) > max_steps:
             break
-        nxt = _inside_bracket(out.steps)
-        if nxt is None:
-            slope = prior_slope
-            if prev is not None and cur.x != prev.x:
-                secant = (cur.gap - prev.gap) / (cur.x - prev.x)
-                if math.isfinite(secant) and secant * prior_slope > 0:
-                    slope = secant
-            nxt = min(hi, max(lo, cur.x - cur.gap / slope))
+        slope = prior_slope
+        if prev is not None and cur.x != prev.x:
+            secant = (cur.gap - prev.gap) / (cur.x - prev.x)
+            if math.isfinite(secant) and secant * prior_slope > 0:
+                slope = secant
+        nxt = min(hi, max(lo, cur.x - cur.gap / slope))
         if nxt == cur.x:
             out.reason = f"at the bound {nxt:g} of {parameter}, the gap cannot close further"
             break
@@ -90,22 +83,3 @@ def secant_conceal(parameter: str, measure: Callable[[float], tuple[float, float
         out.reason = f"stopped after {max_steps} re-tuned value(s) without reaching the noise"
     out.x = out.final.x
     return out
-
-
-def _inside_bracket(steps: list[Step]) -> float | None:
-    """The next value inside the closest pair of values whose gaps have opposite signs, or None
-    while no such pair exists: false position when the two ends' gaps are within a factor
-    NEAR_LINEAR of each other (the response about straight across the bracket), the midpoint
-    otherwise (a step in the response: false position would creep along its flat side)."""
-    pairs = [(a, b) for a in steps for b in steps if a.gap < 0 < b.gap]
-    if not pairs:
-        return None
-    a, b = min(pairs, key=lambda ab: abs(ab[0].x - ab[1].x))
-    mid = (a.x + b.x) / 2
-    if max(-a.gap, b.gap) > NEAR_LINEAR * min(-a.gap, b.gap):
-        return mid
-    x = a.x - a.gap * (b.x - a.x) / (b.gap - a.gap)
-    return x if min(a.x, b.x) < x < max(a.x, b.x) else mid
-
-
-NEAR_LINEAR = 3.0
