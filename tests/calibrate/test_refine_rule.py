@@ -56,17 +56,24 @@ def biased_model_rule(rng, tolerance=2.0, max_runs=250, target=TARGET):
                           tolerance=tolerance, max_runs=max_runs)
 
 
-def test_reaches_the_target_in_95_percent_of_200_draws_within_budget():
+def calibrate_draws(make_rule, first_seed: int, draws: int) -> tuple[int, list[int]]:
+    """(draws calibrated with the true angle within tolerance, runs per draw) of the rule
+    make_rule(rng) hands over on draws first_seed, first_seed + 1, ..."""
     hits, runs = 0, []
-    for draw in range(200):
-        rng = np.random.default_rng(1000 + draw)
-        rule, sim = biased_model_rule(rng), None
+    for draw in range(draws):
+        rng = np.random.default_rng(first_seed + draw)
+        rule = make_rule(rng)
         sim = Simulator(rng)
         decision, rounds = run_refinement(rule, sim)
         assert sim.calls == rule.runs_used(rounds) <= rule.max_runs
         true_angle = truth(rule.setting(decision.position))
         hits += decision.action == CALIBRATED and abs(true_angle - TARGET) <= rule.tolerance
         runs.append(sim.calls)
+    return hits, runs
+
+
+def test_reaches_the_target_in_95_percent_of_200_draws_within_budget():
+    hits, runs = calibrate_draws(biased_model_rule, 1000, 200)
     assert hits >= 190, f"{hits} of 200 draws calibrated within tolerance"
     assert np.median(runs) <= 100, np.median(runs)
 
@@ -193,16 +200,7 @@ def test_a_wrong_signed_model_direction_is_overturned_by_the_rounds():
     """Following a wrong-signed slope walks away from the target to the box edge, where the rule said
     'target outside the box' in 100 of 100 draws (3000-3099) before the rounds could overturn it;
     with the contrary measured slope steering, 97 of 100 calibrated within tolerance (median 102 runs)."""
-    hits, runs = 0, []
-    for draw in range(40):
-        rng = np.random.default_rng(3000 + draw)
-        rule, sim = _wrong_signed(rng), None
-        sim = Simulator(rng)
-        decision, rounds = run_refinement(rule, sim)
-        assert sim.calls == rule.runs_used(rounds) <= rule.max_runs
-        true_angle = truth(rule.setting(decision.position))
-        hits += decision.action == CALIBRATED and abs(true_angle - TARGET) <= rule.tolerance
-        runs.append(sim.calls)
+    hits, runs = calibrate_draws(_wrong_signed, 3000, 40)
     assert hits >= 36, f"{hits} of 40 draws calibrated within tolerance"
     assert np.median(runs) <= 130, np.median(runs)
 
