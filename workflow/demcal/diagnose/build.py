@@ -2,7 +2,9 @@
 
 pile photos      -> pile_segments (toe, flanks, crest, curvature, roughness, overhangs)
 pile angle       -> one scalar segment (the angle the calibration targets)
-compression curves, bending curves -> compression_segments, bending_segments
+compression curves, bending curves -> compression_segments, bending_segments; with as_logged the
+                    simulated curves are first sampled as the recordings' logger sampled the
+                    recorded ones (demcal.diagnose.logger: the sampling's own bias on both sides)
 bending strength -> one scalar segment, unless bending curves are recorded (their 'peak' segment is
                     the same quantity; testing it twice would only weaken the correction)
 Recorded scalars without a simulated counterpart are listed in `skipped`, never silently dropped.
@@ -14,6 +16,7 @@ from dataclasses import dataclass, field
 from demcal.diagnose.bending import bending_segments
 from demcal.diagnose.compression import compression_segments
 from demcal.diagnose.locate import scalar_segment
+from demcal.diagnose.logger import bending_as_logged, compression_as_logged
 from demcal.diagnose.pile import pile_segments
 from demcal.diagnose.segments import Segment
 from demcal.diagnose.simulated import BendingRun, ReposeRun
@@ -52,15 +55,24 @@ def check_runs(rec: Recordings, n_repose: int, n_bending: int) -> None:
                         f"given {n_repose} repose and {n_bending} bending run(s)")
 
 
-def build_segments(rec: Recordings, repose: list[ReposeRun], bending: list[BendingRun]) -> Built:
+# Off by default for now: on, no kept verdict moves (docs/diagnosis.md, "The simulation seen
+# through the recordings' logger"), but the baseline refits of the kept cases the tests re-decide
+# from their packed runs get new inputs, whose runs (~2 h of 2 cores) are not all in the archive
+# yet. To be turned on, with those runs packed, in one commit.
+AS_LOGGED = False
+
+
+def build_segments(rec: Recordings, repose: list[ReposeRun], bending: list[BendingRun], *,
+                   as_logged: bool | None = None) -> Built:
     check_runs(rec, len(repose), len(bending))
+    as_logged = AS_LOGGED if as_logged is None else as_logged
     out = Built()
     if repose:
         out.segments += _pile(rec, repose)
     elif "repose" in needs(rec):
         out.skipped.append("pile: no simulated repose run given")
     if bending:
-        built = _bending(rec, bending)
+        built = _bending(rec, bending, as_logged)
         out.segments += built.segments
         out.skipped += built.skipped
         out.cautions += built.cautions
@@ -80,10 +92,14 @@ def _pile(rec: Recordings, repose: list[ReposeRun]) -> list[Segment]:
     return out
 
 
-def _bending(rec: Recordings, bending: list[BendingRun]) -> Built:
+def _bending(rec: Recordings, bending: list[BendingRun], as_logged: bool) -> Built:
     out = Built()
+    sim_c, sim_b = [b.compression for b in bending], [b.bending for b in bending]
+    if as_logged:
+        sim_c = compression_as_logged(sim_c, rec.compression_curves) if rec.compression_curves else sim_c
+        sim_b = bending_as_logged(sim_b, rec.bending_curves) if rec.bending_curves else sim_b
     if rec.compression_curves:
-        out.segments += compression_segments([b.compression for b in bending], rec.compression_curves)
+        out.segments += compression_segments(sim_c, rec.compression_curves)
         profiles = sorted({str(b.profile) for b in bending} - {"paper"})
         if profiles:
             # a reduced profile presses a smaller, softer mat: its newtons and millimetres are not the lab's
@@ -92,7 +108,7 @@ def _bending(rec: Recordings, bending: list[BendingRun]) -> Built:
                                 "and springback compare with a lab curve only at profile 'paper'; the hold decay "
                                 "and the unloading slope are relative to the force and compare at any profile")
     if rec.bending_curves:
-        out.segments += bending_segments([b.bending for b in bending], rec.bending_curves)
+        out.segments += bending_segments(sim_b, rec.bending_curves)
         if rec.bending_strength_Pa is not None:
             out.skipped.append("bending.strength_Pa: not tested on its own, the bending curves' 'peak' segment is it")
     elif rec.bending_strength_Pa is not None:
