@@ -55,11 +55,10 @@ def check_runs(rec: Recordings, n_repose: int, n_bending: int) -> None:
                         f"given {n_repose} repose and {n_bending} bending run(s)")
 
 
-# Off by default for now: on, no kept verdict moves (docs/diagnosis.md, "The simulation seen
-# through the recordings' logger"), but the baseline refits of the kept cases the tests re-decide
-# from their packed runs get new inputs, whose runs (~2 h of 2 cores) are not all in the archive
-# yet. To be turned on, with those runs packed, in one commit.
-AS_LOGGED = False
+# The simulated curves sampled as the recordings' logger sampled the recorded ones (on since
+# 2026-12-25; docs/diagnosis.md, "The simulation seen through the recordings' logger"). False
+# compares the curves as YADE wrote them: the diagnoses kept before that date were made so.
+AS_LOGGED = True
 
 
 def build_segments(rec: Recordings, repose: list[ReposeRun], bending: list[BendingRun], *,
