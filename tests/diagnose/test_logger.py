@@ -20,7 +20,7 @@ HOLD_CLOCK = 12.5  # lab seconds per simulated second during the hold: a sample 
 SPRINGBACK_M = 2e-5  # far below one logged step of travel
 
 
-def dense_curve(rng, n=4000) -> CompressionCurve:
+def dense_curve(rng, n=4000, springback_m=SPRINGBACK_M) -> CompressionCurve:
     """A simulated press (force ~ travel^1.5, largest at its last instant), a slightly relaxing hold
     and an unloading whose force is gone after SPRINGBACK_M of retraction, written densely."""
     d_max = 0.0155 * (1 + 0.03 * rng.uniform(-1, 1))  # softer or stiffer mats end at other instants
@@ -34,7 +34,7 @@ def dense_curve(rng, n=4000) -> CompressionCurve:
     back = 0.0023
     t3 = t2[-1] + np.linspace(0.0, back / SPEED, n // 2)[1:]
     d3 = d_max - SPEED * (t3 - t2[-1])
-    f3 = f2[-1] * np.clip(1 - (d_max - d3) / SPRINGBACK_M, 0.0, None)
+    f3 = f2[-1] * np.clip(1 - (d_max - d3) / springback_m, 0.0, None)
     phase = np.array(["press"] * t1.size + ["hold"] * t2.size + ["unload"] * t3.size, dtype=object)
     return CompressionCurve("sim", np.r_[t1, t2, t3], np.r_[d1, np.full(t2.size, d_max), d3],
                             np.r_[f1, f2, f3], phase)
@@ -119,8 +119,13 @@ def test_located_segments_compare_the_simulation_as_the_recordings_logger_saw_it
                        BendingCurve("sim", bend.displacement_m, bend.stress_Pa)) for s in range(1, 6)]
     recs = [logged(dense_curve(np.random.default_rng(100 + s)), np.random.default_rng(s), noise_share=0.005)
             for s in range(8)]
-    rows = {(r["test"], r["segment"]): r for r in locate(build_segments(
-        Recordings("twin", compression_curves=recs), [], runs, as_logged=True).segments)
-        if r["test_kind"] == RESIDUAL}
+    built = build_segments(Recordings("twin", compression_curves=recs), [], runs, as_logged=True)
+    rows = {(r["test"], r["segment"]): r for r in locate(built.segments) if r["test_kind"] == RESIDUAL}
     for seg in ("peak force", "springback"):
         assert abs(rows[("compression", seg)]["statistic"]) < 3.0, seg
+    # ... and the summary says why the springback's agreement is no evidence: one logged step
+    assert any(c.startswith("springback: the recorded mats are free within about one logged step") for c in built.cautions)
+    resolved = [logged(dense_curve(np.random.default_rng(100 + s), springback_m=1e-3), np.random.default_rng(s))
+                for s in range(3)]  # a mat that springs back 6 steps: resolved, no caution
+    assert not any(c.startswith("springback") for c in build_segments(
+        Recordings("twin", compression_curves=resolved), [], runs).cautions)

@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from demcal.diagnose.bending import bending_segments
-from demcal.diagnose.compression import compression_segments
+from demcal.diagnose.compression import compression_segments, springback_unresolved
 from demcal.diagnose.locate import scalar_segment
 from demcal.diagnose.logger import bending_as_logged, compression_as_logged
 from demcal.diagnose.pile import pile_segments
@@ -106,6 +106,11 @@ def _bending(rec: Recordings, bending: list[BendingRun], as_logged: bool) -> Bui
                                 "stiffness are scaled (docs/profiles-and-convergence.md): loading slope, peak force "
                                 "and springback compare with a lab curve only at profile 'paper'; the hold decay "
                                 "and the unloading slope are relative to the force and compare at any profile")
+        step = springback_unresolved(rec.compression_curves)
+        if step is not None:
+            out.cautions.append(f"springback: the recorded mats are free within about one logged step of unloading "
+                                f"({step * 1e3:.3g} mm of ram travel), so the recordings cannot resolve it and its "
+                                "agreement with the simulation says nothing about the material")
     if rec.bending_curves:
         out.segments += bending_segments(sim_b, rec.bending_curves)
         if rec.bending_strength_Pa is not None:

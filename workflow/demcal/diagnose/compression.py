@@ -79,6 +79,18 @@ def _springback_step(c):
     return _free_point(c)[1]
 
 
+def springback_unresolved(curves) -> float | None:
+    """The logged step of ram travel (m, the largest of the curves') where the curves' median
+    springback is within about one step (1.5): a springback that short is under the logger's
+    resolution (single curves read later only where the load cell's noise kept the force above
+    the free level), so the segment's agreement says nothing about the material. None where it
+    is resolved, or a curve has no hold and unloading."""
+    if not curves or any((np.asarray(c.phase) == name).sum() < 2 for c in curves for name in ("hold", "unload")):
+        return None
+    step = max(_springback_step(c) for c in curves)
+    return step if step > 0 and np.median([_springback(c) for c in curves]) <= 1.5 * step else None
+
+
 def _common(xs):
     return max(x.min() for x in xs), min(x.max() for x in xs)
 
