@@ -94,9 +94,9 @@ def _pile(rec: Recordings, repose: list[ReposeRun]) -> list[Segment]:
 def _bending(rec: Recordings, bending: list[BendingRun], as_logged: bool) -> Built:
     out = Built()
     sim_c, sim_b = [b.compression for b in bending], [b.bending for b in bending]
-    if as_logged:
-        sim_c = compression_as_logged(sim_c, rec.compression_curves) if rec.compression_curves else sim_c
-        sim_b = bending_as_logged(sim_b, rec.bending_curves) if rec.bending_curves else sim_b
+    if as_logged:  # with no recorded curve of a kind there is no step to read: those stay as written
+        sim_c = compression_as_logged(sim_c, rec.compression_curves)
+        sim_b = bending_as_logged(sim_b, rec.bending_curves)
     if rec.compression_curves:
         out.segments += compression_segments(sim_c, rec.compression_curves)
         profiles = sorted({str(b.profile) for b in bending} - {"paper"})
